@@ -1,0 +1,10 @@
+#pragma once
+// Subcommands of the `sempp` command line; each registers itself on the app.
+#include <CLI/CLI.hpp>
+
+namespace sempp::cli {
+
+void add_params_command(CLI::App& app);
+void add_forces_command(CLI::App& app);
+
+}  // namespace sempp::cli

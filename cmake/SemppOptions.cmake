@@ -1,0 +1,17 @@
+# Warnings, CPU tuning, sanitizers and ccache, applied through the interface target sempp_options.
+add_library(sempp_options INTERFACE)
+target_compile_options(sempp_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+if(SEMPP_NATIVE)
+  target_compile_options(sempp_options INTERFACE -march=native)
+endif()
+if(SEMPP_SANITIZE)
+  target_compile_options(sempp_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(sempp_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()

@@ -1,0 +1,111 @@
+#include "sempp/forces/forces.hpp"
+
+#include "sempp/forces/pair_resolve.hpp"
+
+namespace sempp {
+
+namespace {
+
+template <int D>
+Vec3 separation(const Box& box, const Vec3& a, const Vec3& b) {
+  Vec3 d = a - b;
+  if constexpr (D == 2) d.z = 0.0;
+  return box.minimum_image(d);
+}
+
+// Sum of SCE-SCE pair forces on element i from its short row (F_p1 / F_p2, Eqs. 12, 14).
+template <int D>
+Vec3 short_row_force(const ElementStore& s, const neighbors::VerletList& list, const PairTable& pt, const Box& box,
+                     Slot i) {
+  const Vec3 xi = s.position[i];
+  const CellId ci = s.cell[i];
+  const int ti = s.type[i];
+  const double phi_i = s.phi[i];
+  const bool depol_i = s.phi_state[i] == PhiState::Depolymerizing;
+  const Slot* row = list.row(i);
+  const std::uint32_t m = list.row_size(i);
+  Vec3 f{};
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const Slot j = row[k];
+    const Vec3 d = separation<D>(box, xi, s.position[j]);
+    const potentials::MorseLaw& law = pt.law(ci == s.cell[j], ti, s.type[j]);
+    const bool depol = depol_i || s.phi_state[j] == PhiState::Depolymerizing;
+    f += potentials::sem_force_over_r(law, norm2(d), phi_i * s.phi[j], depol) * d;
+  }
+  return f;
+}
+
+template <int D>
+void compute_forces_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                        const Box& box, std::vector<Vec3>& force) {
+  const std::size_t n = s.slots();
+  force.assign(n, Vec3{});
+  const PairTable& pt = *ff.pairs;
+  const std::vector<Wall>& walls = *ff.walls;
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+    Vec3 f = short_row_force<D>(s, list, pt, box, i);
+    for (const Wall& w : walls) f += w.force(s.position[i]);
+    force[i] = f;
+  }
+  const auto& pairs = list.long_pairs();
+  if (pairs.empty()) return;
+  std::vector<Vec3> pair_force(pairs.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto [a, b] = pairs[k];
+    const Vec3 d = separation<D>(box, s.position[a], s.position[b]);
+    pair_force[k] = pair_force_over_r(resolve_pair(s, pt, a, b), norm2(d)) * d;
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    force[pairs[k].first] += pair_force[k];
+    force[pairs[k].second] -= pair_force[k];
+  }
+}
+
+template <int D>
+double potential_energy_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                            const Box& box) {
+  const std::size_t n = s.slots();
+  const PairTable& pt = *ff.pairs;
+  std::vector<double> per_element(n, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+    double e = 0.0;
+    const Slot* row = list.row(i);
+    for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+      const Slot j = row[k];
+      if (j < i) continue;  // each pair once
+      const Vec3 d = separation<D>(box, s.position[i], s.position[j]);
+      e += pair_energy(resolve_pair(s, pt, i, j), norm2(d));
+    }
+    for (const Wall& w : *ff.walls) e += w.energy(s.position[i]);
+    per_element[ii] = e;
+  }
+  double total = 0.0;
+  for (double e : per_element) total += e;
+  for (const auto& [a, b] : list.long_pairs())
+    total += pair_energy(resolve_pair(s, pt, a, b), norm2(separation<D>(box, s.position[a], s.position[b])));
+  return total;
+}
+
+}  // namespace
+
+void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
+                    std::vector<Vec3>& force) {
+  if (box.dim == 2)
+    compute_forces_dim<2>(s, list, ff, box, force);
+  else
+    compute_forces_dim<3>(s, list, ff, box, force);
+}
+
+double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                        const Box& box) {
+  return box.dim == 2 ? potential_energy_dim<2>(s, list, ff, box) : potential_energy_dim<3>(s, list, ff, box);
+}
+
+}  // namespace sempp

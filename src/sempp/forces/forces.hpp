@@ -1,0 +1,29 @@
+#pragma once
+// The pair loop, written once: total force on every element from its neighbour lists, the
+// walls, and the same sums for the energy. Each element writes only its own force (full short
+// list); long (nucleus) pairs are evaluated in parallel and scattered in list order. The result
+// is therefore bit-identical for any number of threads.
+#include <vector>
+
+#include "sempp/core/box.hpp"
+#include "sempp/core/element_store.hpp"
+#include "sempp/forces/pair_table.hpp"
+#include "sempp/forces/wall.hpp"
+#include "sempp/neighbors/verlet_list.hpp"
+
+namespace sempp {
+
+struct ForceField {
+  const PairTable* pairs = nullptr;
+  const std::vector<Wall>* walls = nullptr;
+};
+
+// force[i] = total force on slot i (N); dead slots and nuclei-free rows get their sums too.
+void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
+                    std::vector<Vec3>& force);
+
+// Total potential energy (J): pairs V(r) - V(r_c) plus walls.
+double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                        const Box& box);
+
+}  // namespace sempp

@@ -1,0 +1,33 @@
+#include "sempp/integrate/brownian.hpp"
+
+#include <cmath>
+
+#include "sempp/integrate/rng.hpp"
+
+namespace sempp {
+
+Slot brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
+                   const std::vector<double>& sce_drag, const StepInfo& info) {
+  const std::size_t n = s.slots();
+  const int dim = box.dim;
+  Slot bad = kNoSlot;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if ((s.flags[i] & (flag::kDead | flag::kFrozen)) != 0) continue;
+    const double eta = s.drag[i];
+    Vec3 dx = (info.dt / eta) * force[i];
+    if (noise.mode != Noise::Mode::Off) {
+      const double d = noise.mode == Noise::Mode::Temperature ? kBoltzmann * noise.temperature / eta
+                                                              : noise.diffusion * sce_drag[s.type[i]] / eta;
+      const double amp = std::sqrt(2.0 * d * info.dt);
+      const auto xi = rng::normals({info.seed, rng::Stream::BrownianNoise, info.step, s.id[i]});
+      for (int a = 0; a < dim; ++a) dx[a] += amp * xi[a];
+    }
+    s.position[i] += dx;
+    if (!is_finite(s.position[i])) bad = std::min(bad, i);
+  }
+  return bad;
+}
+
+}  // namespace sempp

@@ -1,0 +1,49 @@
+#pragma once
+// Counter-based random numbers (Random123 Philox4x64-10). A draw is a pure function of
+// (seed, stream, step, id, sub-counter), so results do not depend on the thread count, the order
+// of evaluation or a restart. Every stream used anywhere in sempp is listed here, once.
+#include <Random123/boxmuller.hpp>
+#include <Random123/philox.h>
+#include <Random123/uniform.hpp>
+#include <array>
+#include <cstdint>
+
+namespace sempp::rng {
+
+enum class Stream : std::uint64_t {
+  BrownianNoise = 0,  // per element: thermal noise xi of Eq. 5
+  Growth = 1,         // per cell: which element duplicates (growth from one element)
+  Initialization = 2, // per element or cell: jitter of generated initial states
+};
+
+struct Key {
+  std::uint64_t seed;
+  Stream stream;
+  std::uint64_t step;
+  std::uint64_t id;  // element id, cell id, ...
+};
+
+// Four independent 64-bit words for (key, sub-counter).
+inline std::array<std::uint64_t, 4> bits(const Key& k, std::uint64_t sub = 0) {
+  r123::Philox4x64 gen;
+  const r123::Philox4x64::ctr_type ctr{{k.step, k.id, static_cast<std::uint64_t>(k.stream), sub}};
+  const r123::Philox4x64::key_type key{{k.seed, 0x5eaa11ceb0ddULL}};
+  const auto out = gen(ctr, key);
+  return {out[0], out[1], out[2], out[3]};
+}
+
+// Four independent standard normal deviates (Box-Muller).
+inline std::array<double, 4> normals(const Key& k, std::uint64_t sub = 0) {
+  const auto b = bits(k, sub);
+  const r123::double2 g0 = r123::boxmuller(b[0], b[1]);
+  const r123::double2 g1 = r123::boxmuller(b[2], b[3]);
+  return {g0.x, g0.y, g1.x, g1.y};
+}
+
+// Four independent uniform deviates in (0, 1].
+inline std::array<double, 4> uniforms(const Key& k, std::uint64_t sub = 0) {
+  const auto b = bits(k, sub);
+  return {r123::u01<double>(b[0]), r123::u01<double>(b[1]), r123::u01<double>(b[2]), r123::u01<double>(b[3])};
+}
+
+}  // namespace sempp::rng

@@ -1,0 +1,78 @@
+#pragma once
+// Uniform grid of bins ("cell list") over element positions. Periodic axes are divided into
+// floor(L / bin) bins of width L / n; open axes span the positions' bounding box. Members are
+// sorted by bin (stable in slot order), so the grid is a pure function of its input.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "sempp/core/box.hpp"
+#include "sempp/core/ids.hpp"
+
+namespace sempp::neighbors {
+
+class CellGrid {
+ public:
+  // Bins the slots for which include(slot) is true; bin width >= min_bin.
+  template <class Include>
+  void build(const std::vector<Vec3>& pos, const Box& box, double min_bin, Include include);
+
+  // Calls f(slot) for every member of every bin within `reach` bins of p along each axis.
+  template <class F>
+  void for_each_near(const Vec3& p, int reach, F&& f) const;
+
+  int bin_of(const Vec3& p) const;
+  const std::vector<Slot>& members() const { return members_; }
+  double bin_width(int axis) const { return width_[axis]; }
+
+ private:
+  int axis_bin(const Vec3& p, int a) const;
+  void setup(const std::vector<Vec3>& pos, const std::vector<Slot>& slots, const Box& box, double min_bin);
+  void fill(const std::vector<Vec3>& pos, const std::vector<Slot>& slots);
+
+  Box box_{};
+  std::array<int, 3> n_{1, 1, 1};
+  Vec3 origin_{};
+  std::array<double, 3> width_{1, 1, 1};
+  std::vector<std::uint32_t> start_;  // bin b holds members_[start_[b] .. start_[b+1])
+  std::vector<Slot> members_;
+};
+
+template <class Include>
+void CellGrid::build(const std::vector<Vec3>& pos, const Box& box, double min_bin, Include include) {
+  std::vector<Slot> slots;
+  slots.reserve(pos.size());
+  for (Slot s = 0; s < pos.size(); ++s)
+    if (include(s)) slots.push_back(s);
+  setup(pos, slots, box, min_bin);
+  fill(pos, slots);
+}
+
+template <class F>
+void CellGrid::for_each_near(const Vec3& p, int reach, F&& f) const {
+  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  for (int a = 0; a < box_.dim; ++a) {
+    const int c = axis_bin(p, a);
+    if (box_.periodic(a) && 2 * reach + 1 >= n_[a]) {
+      lo[a] = 0, hi[a] = n_[a] - 1;  // every bin once
+    } else if (box_.periodic(a)) {
+      lo[a] = c - reach, hi[a] = c + reach;
+    } else {
+      lo[a] = std::max(c - reach, 0), hi[a] = std::min(c + reach, n_[a] - 1);
+    }
+  }
+  for (int i = lo[0]; i <= hi[0]; ++i) {
+    const int bi = (i % n_[0] + n_[0]) % n_[0];
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      const int bj = (j % n_[1] + n_[1]) % n_[1];
+      for (int k = lo[2]; k <= hi[2]; ++k) {
+        const int bk = (k % n_[2] + n_[2]) % n_[2];
+        const int b = (bi * n_[1] + bj) * n_[2] + bk;
+        for (std::uint32_t m = start_[b]; m < start_[b + 1]; ++m) f(members_[m]);
+      }
+    }
+  }
+}
+
+}  // namespace sempp::neighbors

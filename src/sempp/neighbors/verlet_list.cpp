@@ -1,0 +1,151 @@
+#include "sempp/neighbors/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sempp::neighbors {
+
+double phi_cap(double phi) { return phi <= 1.0 ? 1.0 : std::ceil(phi * 16.0) / 16.0; }
+
+namespace {
+bool is_sce(const ElementStore& s, Slot i) { return s.alive(i) && s.kind[i] == ElementKind::Sce; }
+bool is_nucleus(const ElementStore& s, Slot i) { return s.alive(i) && s.kind[i] == ElementKind::Nucleus; }
+}  // namespace
+
+void VerletList::build(const ElementStore& s, const PairTable& pt, const Box& box) {
+  const std::size_t n = s.slots();
+  build_position_ = s.position;
+  cap_.resize(n);
+  nuclei_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    cap_[i] = phi_cap(s.phi[i]);
+    nuclei_ += is_nucleus(s, static_cast<Slot>(i)) ? 1 : 0;
+  }
+  build_short(s, pt, box);
+  build_long(s, pt, box);
+  ++builds_;
+}
+
+void VerletList::build_short(const ElementStore& s, const PairTable& pt, const Box& box) {
+  const std::size_t n = s.slots();
+  double cap_max = 1.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_sce(s, static_cast<Slot>(i))) cap_max = std::max(cap_max, cap_[i]);
+  const double bin = pt.max_reach() * cap_max * cap_max + skin_;
+  CellGrid grid;
+  grid.build(build_position_, box, bin, [&](Slot i) { return is_sce(s, i); });
+
+  count_.assign(n, 0);
+  if (stride_ == 0) stride_ = 64;
+  for (;;) {
+    entries_.assign(n * stride_, 0);
+    std::uint32_t needed = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : needed)
+    for (std::size_t ii = 0; ii < n; ++ii) {
+      const Slot i = static_cast<Slot>(ii);
+      if (!is_sce(s, i)) continue;
+      const Vec3 xi = build_position_[i];
+      const int ti = s.type[i];
+      Slot* out = entries_.data() + ii * stride_;
+      std::uint32_t c = 0;
+      grid.for_each_near(xi, 1, [&](Slot j) {
+        if (j == i) return;
+        const double rl = pt.reach(ti, s.type[j]) * cap_[i] * cap_[j] + skin_;
+        if (norm2(box.minimum_image(xi - build_position_[j])) < rl * rl) {
+          if (c < stride_) out[c] = j;
+          ++c;
+        }
+      });
+      count_[i] = std::min(c, stride_);
+      needed = std::max(needed, c);
+    }
+    // Headroom for insertions next to a row's owner between rebuilds.
+    const std::uint32_t want = needed + needed / 4 + 8;
+    if (needed + 4 <= stride_ && stride_ <= 2 * want) break;
+    stride_ = want;
+  }
+}
+
+double VerletList::long_radius(const ElementStore& s, const PairTable& pt, Slot a, Slot b) const {
+  // A superset of the nucleus range n_sft + r_c max(1, phi) (Eq. 15) for every law the pair can use.
+  const double radii = (s.kind[a] == ElementKind::Nucleus ? s.radius[a] : 0.0) +
+                       (s.kind[b] == ElementKind::Nucleus ? s.radius[b] : 0.0);
+  return radii + pt.reach(s.type[a], s.type[b]) * cap_[a] * cap_[b] + skin_;
+}
+
+void VerletList::build_long(const ElementStore& s, const PairTable& pt, const Box& box) {
+  long_pairs_.clear();
+  long_dirty_ = false;
+  if (nuclei_ == 0) return;
+  const std::size_t n = s.slots();
+  double cap_max = 1.0, radius_max = 0.0;
+  std::vector<Slot> nuclei;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s.alive(static_cast<Slot>(i))) continue;
+    cap_max = std::max(cap_max, cap_[i]);
+    if (s.kind[i] == ElementKind::Nucleus) {
+      nuclei.push_back(static_cast<Slot>(i));
+      radius_max = std::max(radius_max, s.radius[i]);
+    }
+  }
+  const double bin = pt.max_reach() * cap_max * cap_max + skin_;
+  const double reach = 2.0 * radius_max + bin;
+  CellGrid grid;
+  grid.build(build_position_, box, bin, [&](Slot i) { return s.alive(i); });
+  int bins = 1;
+  for (int a = 0; a < box.dim; ++a) bins = std::max(bins, static_cast<int>(std::ceil(reach / grid.bin_width(a))));
+  for (Slot a : nuclei) {
+    const Vec3 xa = build_position_[a];
+    grid.for_each_near(xa, bins, [&](Slot b) {
+      if (b == a || (s.kind[b] == ElementKind::Nucleus && b < a)) return;
+      const double rl = long_radius(s, pt, a, b);
+      if (norm2(box.minimum_image(xa - build_position_[b])) < rl * rl) long_pairs_.emplace_back(a, b);
+    });
+  }
+}
+
+bool VerletList::needs_rebuild(const ElementStore& s) const {
+  const std::size_t n = s.slots();
+  if (build_position_.size() != n) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  bool rebuild = false;
+#pragma omp parallel for schedule(static) reduction(|| : rebuild)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s.alive(static_cast<Slot>(i))) continue;
+    rebuild = rebuild || norm2(s.position[i] - build_position_[i]) > limit2 || s.phi[i] > cap_[i];
+  }
+  return rebuild;
+}
+
+bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s) {
+  build_position_.push_back(build_position_[parent]);
+  cap_.push_back(cap_[parent]);
+  count_.push_back(0);
+  entries_.resize(static_cast<std::size_t>(child + 1) * stride_);
+  long_dirty_ = true;
+  if (s.kind[child] == ElementKind::Nucleus) {
+    ++nuclei_;
+    return true;
+  }
+  const std::uint32_t m = count_[parent];
+  if (m + 1 > stride_) return false;
+  Slot* child_row = entries_.data() + static_cast<std::size_t>(child) * stride_;
+  const Slot* parent_row = row(parent);
+  std::copy(parent_row, parent_row + m, child_row);
+  child_row[m] = parent;
+  count_[child] = m + 1;
+  for (std::uint32_t k = 0; k <= m; ++k) {
+    const Slot j = child_row[k];
+    if (count_[j] >= stride_) return false;
+    entries_[static_cast<std::size_t>(j) * stride_ + count_[j]++] = child;
+  }
+  return true;
+}
+
+std::size_t VerletList::bytes() const {
+  return entries_.capacity() * sizeof(Slot) + count_.capacity() * sizeof(std::uint32_t) +
+         long_pairs_.capacity() * sizeof(std::pair<Slot, Slot>) + build_position_.capacity() * sizeof(Vec3) +
+         cap_.capacity() * sizeof(double);
+}
+
+}  // namespace sempp::neighbors

@@ -1,0 +1,51 @@
+#pragma once
+// Nucleus element force (Milde et al. 2014, Eq. 15): the SCE law shifted outwards by n_sft.
+//
+//   F_nuc(r, phi) = F_p1(n(r), phi),   n(r) = max(r - n_sft, r_min),   n_sft = R_nuc - r_eq
+//
+// so the equilibrium moves from r_eq to R_nuc and the force saturates at F_p1(r_min) for
+// r < n_sft + r_min (r_min < r_eq). Range: n < r_c max(1, phi), i.e. r < n_sft + 2.5 r_eq max(1, phi).
+// Energy: V_p1(n(r)) - V_p1(n_c), continued linearly (constant force) inside the saturation radius.
+// Between two nuclei of radii R_a, R_b, n_sft = R_a + R_b - r_eq (contact at R_a + R_b); see
+// docs/model.md. F/r uses max(r, 1e-9 r_eq) so that a pair at r = 0 gets a zero force vector.
+#include <algorithm>
+#include <cmath>
+
+#include "sempp/potentials/sem_pair.hpp"
+
+namespace sempp::potentials {
+
+struct NucleusShift {
+  double shift = 0.0;  // n_sft (m)
+  double r_min = 0.5;  // saturation distance r_min (m), 0 < r_min < r_eq
+};
+
+inline double nucleus_range(const MorseLaw& law, const NucleusShift& ns, double phi) {
+  return ns.shift + cutoff_radius(law, phi);
+}
+
+// Force along the pair axis (N), positive = repulsive; zero beyond the range.
+inline double nucleus_force(const MorseLaw& law, const NucleusShift& ns, double r, double phi) {
+  const double n = std::max(r - ns.shift, ns.r_min);
+  const double nc = cutoff_radius(law, phi);
+  return n < nc ? n * sem_force_over_r_uncut(law, n * n, phi, false) : 0.0;
+}
+
+// F/r (N/m) for r^2.
+inline double nucleus_force_over_r(const MorseLaw& law, const NucleusShift& ns, double r2, double phi) {
+  const double r = std::sqrt(r2);
+  return nucleus_force(law, ns, r, phi) / std::max(r, 1e-9 * law.r_eq);
+}
+
+// V(r) - V(range) (J).
+inline double nucleus_energy(const MorseLaw& law, const NucleusShift& ns, double r, double phi) {
+  const double nc = cutoff_radius(law, phi);
+  const double n = r - ns.shift;
+  if (n >= nc) return 0.0;
+  const double v_cut = sem_energy_uncut(law, nc * nc, phi, false);
+  if (n >= ns.r_min) return sem_energy_uncut(law, n * n, phi, false) - v_cut;
+  const double f_sat = ns.r_min * sem_force_over_r_uncut(law, ns.r_min * ns.r_min, phi, false);
+  return sem_energy_uncut(law, ns.r_min * ns.r_min, phi, false) - v_cut + f_sat * (ns.r_min - n);
+}
+
+}  // namespace sempp::potentials

@@ -1,0 +1,148 @@
+#include "sempp/sim/engine.hpp"
+
+#include <sstream>
+#include <utility>
+
+#include "sempp/core/error.hpp"
+#include "sempp/neighbors/cell_grid.hpp"
+
+namespace sempp {
+
+Engine::Engine(EngineConfig config) : config_(std::move(config)), list_(config_.skin) {
+  require(config_.dt > 0.0, "dt", "> 0 s", config_.dt);
+  require(config_.skin >= 0.0, "skin", ">= 0 m", config_.skin);
+  require(static_cast<int>(config_.sce_drag.size()) == config_.pairs.types(), "number of SCE drag values",
+          "equal to the number of cell types", static_cast<double>(config_.sce_drag.size()));
+  for (double eta : config_.sce_drag) require(eta > 0.0, "drag", "> 0 N s/m", eta);
+}
+
+CellId Engine::add_cell(std::uint16_t type) {
+  require(type < config_.pairs.types(), "cell type index", "< number of types", type);
+  return cells.create(type);
+}
+
+Slot Engine::add_element(const ElementInit& init) {
+  require(init.cell < cells.size(), "cell id", "an existing cell", init.cell);
+  require(init.drag > 0.0, "element drag", "> 0 N s/m", init.drag);
+  require(init.phi >= 0.0, "phi", ">= 0", init.phi);
+  ElementInit e = init;
+  e.type = cells[init.cell].type;
+  const Slot s = elements.add(e);
+  ++cells[init.cell].elements;
+  rebuild_requested_ = true;
+  return s;
+}
+
+Slot Engine::insert_copy(Slot parent, double ramp_duration) {
+  ElementInit e;
+  e.position = elements.position[parent];
+  e.cell = elements.cell[parent];
+  e.type = elements.type[parent];
+  e.kind = elements.kind[parent];
+  e.radius = elements.radius[parent];
+  e.drag = elements.drag[parent];
+  e.phi = 0.0;
+  const Slot child = elements.add(e);
+  elements.flags[child] = elements.flags[parent] & ~flag::kDead;
+  elements.start_ramp(child, PhiState::Polymerizing, 1.0, time(), ramp_duration);
+  ++cells[e.cell].elements;
+  if (!rebuild_requested_ && !list_.add_copy(parent, child, elements)) rebuild_requested_ = true;
+  return child;
+}
+
+void Engine::begin_removal(Slot s, double ramp_duration) {
+  elements.start_ramp(s, PhiState::Depolymerizing, 0.0, time(), ramp_duration);
+}
+
+void Engine::remove_now(Slot s) {
+  if (!elements.alive(s)) return;
+  elements.kill(s);
+  --cells[elements.cell[s]].elements;
+}
+
+void Engine::set_dt(double dt) {
+  require(dt > 0.0, "dt", "> 0 s", dt);
+  time_origin_ = time();
+  step_origin_ = step_;
+  config_.dt = dt;
+}
+
+void Engine::restore_clock(std::uint64_t step, std::uint64_t step_origin, double time_origin) {
+  step_ = step;
+  step_origin_ = step_origin;
+  time_origin_ = time_origin;
+}
+
+void Engine::check_box() const {
+  const Box& box = config_.box;
+  for (int a = 0; a < box.dim; ++a) {
+    if (!box.periodic(a)) continue;
+    double cap = 1.0, radius = 0.0;
+    for (std::size_t i = 0; i < elements.slots(); ++i) {
+      if (!elements.alive(static_cast<Slot>(i))) continue;
+      cap = std::max(cap, neighbors::phi_cap(elements.phi[i]));
+      if (elements.kind[i] == ElementKind::Nucleus) radius = std::max(radius, elements.radius[i]);
+    }
+    const double range = 2.0 * radius + config_.pairs.max_reach() * cap * cap + config_.skin;
+    if (box.length(a) < 2.0 * range) {
+      std::ostringstream msg;
+      msg << "periodic box length along axis " << "xyz"[a] << " (" << box.length(a)
+          << " m) must be at least twice the interaction range plus skin (" << 2.0 * range << " m)";
+      throw InputError(msg.str());
+    }
+  }
+}
+
+void Engine::full_rebuild() {
+  const Box& box = config_.box;
+  for (auto& x : elements.position) x = box.wrap(x);
+  // Compact (drop dead slots) and sort by bin, so neighbours sit close in memory.
+  neighbors::CellGrid grid;
+  grid.build(elements.position, box, config_.pairs.max_reach() + config_.skin,
+             [&](Slot i) { return elements.alive(i); });
+  elements.reorder(grid.members());
+  check_box();
+  list_.build(elements, config_.pairs, box);
+  rebuild_requested_ = false;
+}
+
+void Engine::refresh_lists() {
+  const bool too_many_dead = elements.dead() > elements.slots() / 10;
+  if (rebuild_requested_ || too_many_dead || list_.needs_rebuild(elements))
+    full_rebuild();
+  else if (list_.long_dirty())
+    list_.build_long(elements, config_.pairs, config_.box);
+}
+
+void Engine::compute_forces() {
+  refresh_lists();
+  sempp::compute_forces(elements, list_, force_field(), config_.box, force_);
+}
+
+double Engine::potential_energy() {
+  refresh_lists();
+  return sempp::potential_energy(elements, list_, force_field(), config_.box);
+}
+
+void Engine::step() {
+  killed_.clear();
+  elements.advance_ramps(time(), killed_);
+  for (Slot s : killed_) --cells[elements.cell[s]].elements;
+  compute_forces();
+  const Slot bad = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,
+                                 {config_.seed, step_, config_.dt});
+  if (bad != kNoSlot) {
+    std::ostringstream msg;
+    msg << "non-finite position at step " << step_ << " (t = " << time() << " s): element " << elements.id[bad]
+        << " of cell " << elements.cell[bad] << "; force " << force_[bad].x << ", " << force_[bad].y << ", "
+        << force_[bad].z << " N";
+    throw RuntimeError(msg.str());
+  }
+  ++step_;
+}
+
+void Engine::run(std::uint64_t steps) {
+  for (std::uint64_t k = 0; k < steps; ++k) step();
+}
+
+}  // namespace sempp

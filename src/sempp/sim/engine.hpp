@@ -1,0 +1,93 @@
+#pragma once
+// The engine: the state of a system (elements, cells, box) and the step that advances it.
+//
+// One step at time t:  phi ramps set for t  ->  neighbour lists rebuilt if needed  ->  forces at t
+//                      ->  Brownian step (Eq. 5)  ->  t + dt.
+// Time is t = t_0 + (step - step_0) dt, computed from integers, so a resumed run sees the same
+// times. Slots change when the store is compacted and sorted at a rebuild: hold element ids, not
+// slots, across steps.
+#include <cstdint>
+#include <vector>
+
+#include "sempp/core/box.hpp"
+#include "sempp/core/cell_table.hpp"
+#include "sempp/core/element_store.hpp"
+#include "sempp/forces/forces.hpp"
+#include "sempp/forces/pair_table.hpp"
+#include "sempp/forces/wall.hpp"
+#include "sempp/integrate/brownian.hpp"
+#include "sempp/neighbors/verlet_list.hpp"
+
+namespace sempp {
+
+struct EngineConfig {
+  Box box{};
+  PairTable pairs{};
+  std::vector<double> sce_drag;  // eta of an SCE, per cell type (N s/m)
+  std::vector<Wall> walls;
+  Noise noise{};
+  double dt = 1e-3;    // s
+  double skin = 0.0;   // m, Verlet skin (0.3 r_eq is a good default)
+  std::uint64_t seed = 1;
+};
+
+class Engine {
+ public:
+  explicit Engine(EngineConfig config);
+
+  ElementStore elements;
+  CellTable cells;
+
+  // --- building and changing the system ---
+  CellId add_cell(std::uint16_t type);
+  // An element at an arbitrary position (forces a neighbour-list rebuild).
+  Slot add_element(const ElementInit& init);
+  // Polymerization (Eq. 11): a copy of `parent` at its exact position, phi ramped 0 -> 1 over
+  // ramp_duration (T_p). Cheap: the neighbour list is updated in place.
+  Slot insert_copy(Slot parent, double ramp_duration);
+  // Depolymerization: phi ramped to 0 over ramp_duration with F_p2 (Eq. 14), then removed.
+  void begin_removal(Slot s, double ramp_duration);
+  void remove_now(Slot s);
+
+  // --- running ---
+  void step();
+  void run(std::uint64_t steps);
+
+  double time() const { return time_origin_ + static_cast<double>(step_ - step_origin_) * config_.dt; }
+  std::uint64_t step_index() const { return step_; }
+  double dt() const { return config_.dt; }
+  void set_dt(double dt);
+
+  const EngineConfig& config() const { return config_; }
+  Noise& noise() { return config_.noise; }
+  std::vector<Wall>& walls() { return config_.walls; }
+  ForceField force_field() const { return {&config_.pairs, &config_.walls}; }
+
+  // Forces of the last step (N), by slot; refreshed by compute_forces().
+  const std::vector<Vec3>& forces() const { return force_; }
+  void compute_forces();
+  double potential_energy();
+
+  const neighbors::VerletList& neighbor_list() const { return list_; }
+  void request_rebuild() { rebuild_requested_ = true; }
+
+  // Restores the clock (checkpoints).
+  void restore_clock(std::uint64_t step, std::uint64_t step_origin, double time_origin);
+  std::uint64_t step_origin() const { return step_origin_; }
+  double time_origin() const { return time_origin_; }
+
+ private:
+  void refresh_lists();
+  void full_rebuild();
+  void check_box() const;
+
+  EngineConfig config_;
+  neighbors::VerletList list_;
+  std::vector<Vec3> force_;
+  std::vector<Slot> killed_;
+  std::uint64_t step_ = 0, step_origin_ = 0;
+  double time_origin_ = 0.0;
+  bool rebuild_requested_ = true;
+};
+
+}  // namespace sempp

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and regression tests: one executable per folder, discovered by ctest.
+function(sempp_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sempp GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SEMPP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/potentials")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+sempp_test(test_potentials potentials/test_force_laws.cpp)
+
+find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME reference_tables_are_fresh
+         COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/reference_forces.py --check
+                 ${CMAKE_CURRENT_SOURCE_DIR}/potentials)
+set_tests_properties(reference_tables_are_fresh PROPERTIES LABELS unit)
