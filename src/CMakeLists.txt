@@ -9,6 +9,7 @@ add_library(sempp
   sempp/neighbors/verlet_list.cpp
   sempp/integrate/brownian.cpp
   sempp/sim/engine.cpp
+  sempp/sim/initial_state.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(sempp SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})

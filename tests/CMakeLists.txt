@@ -16,3 +16,5 @@ add_test(NAME reference_tables_are_fresh
          COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/reference_forces.py --check
                  ${CMAKE_CURRENT_SOURCE_DIR}/potentials)
 set_tests_properties(reference_tables_are_fresh PROPERTIES LABELS unit)
+sempp_test(test_neighbors neighbors/test_neighbor_lists.cpp)
+sempp_test(test_engine unit/test_engine.cpp)

@@ -1,5 +1,8 @@
 #include "sempp/forces/forces.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include "sempp/forces/pair_resolve.hpp"
 
 namespace sempp {
@@ -93,6 +96,38 @@ double potential_energy_dim(const ElementStore& s, const neighbors::VerletList& 
   return total;
 }
 
+template <int D>
+double stable_time_step_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                            const Box& box) {
+  const std::size_t n = s.slots();
+  const PairTable& pt = *ff.pairs;
+  std::vector<double> rate(n, 0.0);  // row sums of the Gershgorin bound (1/s)
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+    double sum = 0.0;
+    const Slot* row = list.row(i);
+    for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+      const Slot j = row[k];
+      const double kappa = pair_stiffness(resolve_pair(s, pt, i, j), norm2(separation<D>(box, s.position[i], s.position[j])));
+      sum += kappa * (1.0 / s.drag[i] + 1.0 / std::sqrt(s.drag[i] * s.drag[j]));
+    }
+    for (const Wall& w : *ff.walls) sum += w.stiffness(s.position[i]) / s.drag[i];
+    rate[ii] = sum;
+  }
+  for (const auto& [a, b] : list.long_pairs()) {
+    const double kappa = pair_stiffness(resolve_pair(s, pt, a, b), norm2(separation<D>(box, s.position[a], s.position[b])));
+    const double cross = 1.0 / std::sqrt(s.drag[a] * s.drag[b]);
+    rate[a] += kappa * (1.0 / s.drag[a] + cross);
+    rate[b] += kappa * (1.0 / s.drag[b] + cross);
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if ((s.flags[i] & (flag::kDead | flag::kFrozen)) == 0) worst = std::max(worst, rate[i]);
+  return worst > 0.0 ? 2.0 / worst : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
@@ -106,6 +141,11 @@ void compute_forces(const ElementStore& s, const neighbors::VerletList& list, co
 double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
                         const Box& box) {
   return box.dim == 2 ? potential_energy_dim<2>(s, list, ff, box) : potential_energy_dim<3>(s, list, ff, box);
+}
+
+double stable_time_step(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                        const Box& box) {
+  return box.dim == 2 ? stable_time_step_dim<2>(s, list, ff, box) : stable_time_step_dim<3>(s, list, ff, box);
 }
 
 }  // namespace sempp

@@ -26,4 +26,12 @@ void compute_forces(const ElementStore& s, const neighbors::VerletList& list, co
 double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
                         const Box& box);
 
+// Largest time step (s) for which a noise-free Euler step y += (dt/eta) F cannot raise the energy
+// at the current configuration: dt < 2 / lambda_max of M^-1/2 H M^-1/2 (descent lemma; M = drag,
+// H = Hessian), with the Gershgorin bound
+//   lambda_max <= max_i [ sum_j kappa_ij (1/eta_i + 1/sqrt(eta_i eta_j)) + kappa_wall,i / eta_i ],
+// kappa = max(|dF/dr|, |F/r|) of each pair. Infinite when nothing interacts.
+double stable_time_step(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                        const Box& box);
+
 }  // namespace sempp

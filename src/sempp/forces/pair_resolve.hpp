@@ -44,6 +44,12 @@ inline double pair_force_over_r(const ResolvedPair& p, double r2) {
                    : potentials::sem_force_over_r(*p.law, r2, p.phi, p.depolymerizing);
 }
 
+// Pair stiffness max(|dF/dr|, |F/r|) (N/m), for the stability bound.
+inline double pair_stiffness(const ResolvedPair& p, double r2) {
+  return p.nucleus ? potentials::nucleus_stiffness(*p.law, p.shift, r2, p.phi)
+                   : potentials::sem_stiffness(*p.law, r2, p.phi, p.depolymerizing);
+}
+
 // Pair energy (J), V(r) - V(r_c).
 inline double pair_energy(const ResolvedPair& p, double r2) {
   return p.nucleus ? potentials::nucleus_energy(*p.law, p.shift, std::sqrt(r2), p.phi)

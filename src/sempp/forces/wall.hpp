@@ -24,6 +24,7 @@ struct Wall {
     return f;
   }
   double energy(const Vec3& x) const { return potentials::wall_energy(law, distance(x)); }
+  double stiffness(const Vec3& x) const { return potentials::wall_stiffness(law, distance(x)); }
 };
 
 }  // namespace sempp

@@ -24,8 +24,11 @@ Slot brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& b
       const auto xi = rng::normals({info.seed, rng::Stream::BrownianNoise, info.step, s.id[i]});
       for (int a = 0; a < dim; ++a) dx[a] += amp * xi[a];
     }
-    s.position[i] += dx;
-    if (!is_finite(s.position[i])) bad = std::min(bad, i);
+    const Vec3 next = s.position[i] + dx;
+    if (is_finite(next))
+      s.position[i] = next;
+    else
+      bad = std::min(bad, i);  // keeps its last position for the report
   }
   return bad;
 }

@@ -28,8 +28,8 @@ struct StepInfo {
 };
 
 // Advances the positions of all live, non-frozen elements. sce_drag[type] is eta of an SCE of
-// that type (used to scale a fixed D). Returns the first slot whose new position is not finite,
-// or kNoSlot.
+// that type (used to scale a fixed D). An element whose new position would not be finite keeps its
+// old one; the first such slot is returned (kNoSlot if none).
 Slot brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
                    const std::vector<double>& sce_drag, const StepInfo& info);
 

@@ -37,6 +37,16 @@ inline double nucleus_force_over_r(const MorseLaw& law, const NucleusShift& ns, 
   return nucleus_force(law, ns, r, phi) / std::max(r, 1e-9 * law.r_eq);
 }
 
+// Stiffness max(|dF/dr|, |F/r|) (N/m); dF/dr = 0 where the force is saturated.
+inline double nucleus_stiffness(const MorseLaw& law, const NucleusShift& ns, double r2, double phi) {
+  const double r = std::sqrt(r2);
+  const double n = r - ns.shift;
+  if (n >= cutoff_radius(law, phi) || phi <= 0.0) return 0.0;
+  const double transverse = std::abs(nucleus_force_over_r(law, ns, r2, phi));
+  if (n < ns.r_min) return transverse;
+  return std::max(std::abs(sem_force_slope_uncut(law, n * n, phi, false)), transverse);
+}
+
 // V(r) - V(range) (J).
 inline double nucleus_energy(const MorseLaw& law, const NucleusShift& ns, double r, double phi) {
   const double nc = cutoff_radius(law, phi);

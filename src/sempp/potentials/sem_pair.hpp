@@ -72,6 +72,26 @@ inline double sem_force_over_r(const MorseLaw& law, double r2, double phi, bool 
   return r2 < rc * rc ? sem_force_over_r_uncut(law, r2, phi, depolymerizing) : 0.0;
 }
 
+// dF/dr (N/m) without the cutoff test: g + 2 r^2 dg/d(r^2) with g = F/r and
+//   dg/d(r^2) = -(rho k / phi^2) force_pref E (4E - a).
+inline double sem_force_slope_uncut(const MorseLaw& law, double r2, double phi, bool depolymerizing) {
+  if (phi <= 0.0) return 0.0;
+  const double e = morse_e(law, r2, phi);
+  const double a = shape_factor(law, phi, depolymerizing);
+  const double g = law.force_pref * e * (2.0 * e - a);
+  const double dg = -(law.rho * law.k / (phi * phi)) * law.force_pref * e * (4.0 * e - a);
+  return g + 2.0 * r2 * dg;
+}
+
+// Stiffness of the pair (N/m): max(|dF/dr|, |F/r|), the largest eigenvalue magnitude of the pair's
+// Hessian block (dF/dr along the axis, F/r across it). Zero beyond the cutoff.
+inline double sem_stiffness(const MorseLaw& law, double r2, double phi, bool depolymerizing) {
+  const double rc = cutoff_radius(law, phi);
+  if (r2 >= rc * rc) return 0.0;
+  return std::max(std::abs(sem_force_slope_uncut(law, r2, phi, depolymerizing)),
+                  std::abs(sem_force_over_r_uncut(law, r2, phi, depolymerizing)));
+}
+
 // V(r) - V(r_c) (J), zero at and beyond the cutoff.
 inline double sem_energy(const MorseLaw& law, double r2, double phi, bool depolymerizing) {
   const double rc = cutoff_radius(law, phi);

@@ -33,6 +33,13 @@ inline double wall_force(const WallLaw& w, double r) {
   return (9.0 * w.a9() * q3 * q3 * q3 - 3.0 * w.a3() * q3) / r;
 }
 
+// |dF/dr| (N/m); zero beyond the cutoff and inside r_floor (constant force there).
+inline double wall_stiffness(const WallLaw& w, double r) {
+  if (r >= w.r_cut || r < w.r_floor()) return 0.0;
+  const double q3 = std::pow(w.sigma / r, 3);
+  return std::abs(-90.0 * w.a9() * q3 * q3 * q3 + 12.0 * w.a3() * q3) / (r * r);
+}
+
 inline double wall_energy(const WallLaw& w, double r) {
   if (r >= w.r_cut) return 0.0;
   auto v = [&](double x) {

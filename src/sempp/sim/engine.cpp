@@ -124,6 +124,11 @@ double Engine::potential_energy() {
   return sempp::potential_energy(elements, list_, force_field(), config_.box);
 }
 
+double Engine::stable_time_step() {
+  refresh_lists();
+  return sempp::stable_time_step(elements, list_, force_field(), config_.box);
+}
+
 void Engine::step() {
   killed_.clear();
   elements.advance_ramps(time(), killed_);
@@ -132,10 +137,19 @@ void Engine::step() {
   const Slot bad = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,
                                  {config_.seed, step_, config_.dt});
   if (bad != kNoSlot) {
+    // An element that already had a non-finite position (corrupted input) spreads NaN forces to its
+    // neighbours: name it rather than the first neighbour.
+    Slot culprit = bad;
+    for (Slot i = 0; i < elements.slots(); ++i)
+      if (elements.alive(i) && !is_finite(elements.position[i])) {
+        culprit = i;
+        break;
+      }
+    const Vec3 x = elements.position[culprit], f = force_[culprit];
     std::ostringstream msg;
-    msg << "non-finite position at step " << step_ << " (t = " << time() << " s): element " << elements.id[bad]
-        << " of cell " << elements.cell[bad] << "; force " << force_[bad].x << ", " << force_[bad].y << ", "
-        << force_[bad].z << " N";
+    msg << "non-finite position at step " << step_ << " (t = " << time() << " s): element " << elements.id[culprit]
+        << " of cell " << elements.cell[culprit] << " at (" << x.x << ", " << x.y << ", " << x.z << ") m, force ("
+        << f.x << ", " << f.y << ", " << f.z << ") N";
     throw RuntimeError(msg.str());
   }
   ++step_;

@@ -67,6 +67,7 @@ class Engine {
   const std::vector<Vec3>& forces() const { return force_; }
   void compute_forces();
   double potential_energy();
+  double stable_time_step();  // see forces.hpp
 
   const neighbors::VerletList& neighbor_list() const { return list_; }
   void request_rebuild() { rebuild_requested_ = true; }
