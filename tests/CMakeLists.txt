@@ -18,3 +18,9 @@ add_test(NAME reference_tables_are_fresh
 set_tests_properties(reference_tables_are_fresh PROPERTIES LABELS unit)
 sempp_test(test_neighbors neighbors/test_neighbor_lists.cpp)
 sempp_test(test_engine unit/test_engine.cpp)
+sempp_test(test_relaxation unit/test_relaxation.cpp)
+
+# Physical validation runs: minutes, statistical; `ctest --preset validation`.
+add_executable(test_validation validation/test_validation.cpp)
+target_link_libraries(test_validation PRIVATE sempp GTest::gtest_main)
+gtest_discover_tests(test_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)

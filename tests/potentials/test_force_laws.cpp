@@ -191,6 +191,29 @@ TEST(ForceLaws, ForceIsMinusEnergyGradient) {
   }
 }
 
+TEST(ForceLaws, StiffnessIsTheForceSlopeOrTransverseTerm) {
+  // max(|dF/dr|, |F/r|) with dF/dr checked by central differences of the force.
+  for (double alpha : {1.0, 2.0, 5.0})
+    for (double phi : {0.4, 1.0, 1.3})
+      for (bool depol : {false, true}) {
+        const MorseLaw law = MorseLaw::from({1.0, 1.0, 2.0, alpha});
+        for (double r = 0.05; r < cutoff_radius(law, phi) - 0.01; r += 0.09) {
+          const double h = 1e-6;
+          auto F = [&](double x) { return x * sem_force_over_r(law, x * x, phi, depol); };
+          const double slope = (F(r + h) - F(r - h)) / (2 * h);
+          EXPECT_NEAR(sem_force_slope_uncut(law, r * r, phi, depol), slope, 1e-6 * (std::abs(slope) + 1)) << r;
+          EXPECT_DOUBLE_EQ(sem_stiffness(law, r * r, phi, depol),
+                           std::max(std::abs(sem_force_slope_uncut(law, r * r, phi, depol)), std::abs(F(r) / r)));
+        }
+      }
+  const WallLaw w{Lj93Form::Paper, 0.5, 0.7, 2.0};
+  for (double r = 0.2; r < 1.9; r += 0.1) {
+    const double h = 1e-7;
+    const double slope = (wall_force(w, r + h) - wall_force(w, r - h)) / (2 * h);
+    EXPECT_NEAR(wall_stiffness(w, r), std::abs(slope), 1e-5 * (std::abs(slope) + 1)) << r;
+  }
+}
+
 TEST(ForceLaws, WallWellDepths) {
   // Paper form: depth 2 eps at 3^(1/6) sigma; LAMMPS form: minimum at (2/5)^(1/6) sigma.
   const WallLaw paper{Lj93Form::Paper, 1.0, 1.0, 1e9};
