@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE sempp benchmark::benchmark)

@@ -13,5 +13,5 @@ add_library(sempp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(sempp SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options)
+target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options mvec)
 target_compile_definitions(sempp PUBLIC SEMPP_VERSION="${PROJECT_VERSION}")

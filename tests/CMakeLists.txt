@@ -6,7 +6,9 @@ function(sempp_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sempp GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SEMPP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/potentials")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # Passive OpenMP waits: ctest runs two tests at once on two cores, and spinning threads of one
+  # test would starve the other.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 sempp_test(test_potentials potentials/test_force_laws.cpp)
@@ -23,4 +25,4 @@ sempp_test(test_relaxation unit/test_relaxation.cpp)
 # Physical validation runs: minutes, statistical; `ctest --preset validation`.
 add_executable(test_validation validation/test_validation.cpp)
 target_link_libraries(test_validation PRIVATE sempp GTest::gtest_main)
-gtest_discover_tests(test_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
+gtest_discover_tests(test_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -15,6 +15,7 @@ struct RandomSystemSpec {
   int nuclei = 2;
   double density = 1.0;   // elements per r_eq^dim
   bool phi_variety = true;
+  bool one_type = false;  // one cell type (the kernel's fast path) instead of two
   unsigned seed = 7;
 };
 
@@ -37,6 +38,13 @@ inline EngineConfig random_config(const RandomSystemSpec& spec, double r_eq = 1.
   for (int a = 0; a < spec.dim; ++a) c.box.boundary[a] = spec.periodic ? Boundary::Periodic : Boundary::Open;
   c.pairs = two_type_table(r_eq);
   c.sce_drag = {1.0, 2.0};
+  if (spec.one_type) {
+    TypeLaws t;
+    t.intra = {1.0, r_eq, 2.0, 2.5};
+    t.inter = {0.4, r_eq, 2.0, 3.0};
+    c.pairs = PairTable({t});
+    c.sce_drag = {1.0};
+  }
   c.dt = 1e-4;
   c.skin = 0.3 * r_eq;
   return c;
@@ -47,7 +55,8 @@ inline void fill_random(Engine& e, const RandomSystemSpec& spec) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const Box& box = e.config().box;
   std::vector<CellId> cells;
-  for (int c = 0; c < spec.cells; ++c) cells.push_back(e.add_cell(static_cast<std::uint16_t>(c % 2)));
+  for (int c = 0; c < spec.cells; ++c)
+    cells.push_back(e.add_cell(static_cast<std::uint16_t>(spec.one_type ? 0 : c % 2)));
   for (int k = 0; k < spec.elements; ++k) {
     ElementInit init;
     for (int a = 0; a < spec.dim; ++a) init.position[a] = box.lo[a] + u(gen) * box.length(a);

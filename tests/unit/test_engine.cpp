@@ -9,6 +9,7 @@
 #include "../support/cells.hpp"
 #include "../support/random_system.hpp"
 #include "sempp/core/error.hpp"
+#include "sempp/forces/pair_resolve.hpp"
 
 using namespace sempp;
 
@@ -147,6 +148,44 @@ TEST(Engine, PairForcesObeyNewtonsThirdLaw) {
     EXPECT_GT(magnitude, 0.0);
     EXPECT_LE(norm(total), 1e-13 * magnitude) << dim << "D";
   }
+}
+
+TEST(Engine, FastKernelMatchesReferenceKernel) {
+  // |F_fast - F_reference| <= 1e-12 sum_j |F_ij| for every element (net forces nearly cancel).
+  for (int dim : {2, 3})
+    for (bool periodic : {false, true})
+      for (bool one_type : {true, false}) {
+        test_support::RandomSystemSpec spec;
+        spec.dim = dim;
+        spec.periodic = periodic;
+        spec.one_type = one_type;
+        spec.elements = dim == 3 ? 1500 : 500;
+        spec.density = dim == 3 ? 0.7 : 0.9;
+        Engine e(test_support::random_config(spec));
+        test_support::fill_random(e, spec);
+        e.compute_forces();
+        const std::vector<Vec3> fast = e.forces();
+        std::vector<Vec3> reference;
+        compute_forces(e.elements, e.neighbor_list(), e.force_field(), e.config().box, reference,
+                       ForceKernel::Reference);
+        std::vector<double> magnitude(e.elements.slots(), 0.0);
+        const auto& s = e.elements;
+        for (Slot i = 0; i < s.slots(); ++i)
+          for (Slot j = 0; j < s.slots(); ++j) {
+            if (i == j) continue;
+            Vec3 d = e.config().box.minimum_image(s.position[i] - s.position[j]);
+            if (dim == 2) d.z = 0;
+            magnitude[i] += std::abs(pair_force_over_r(resolve_pair(s, e.config().pairs, i, j), norm2(d))) * norm(d);
+          }
+        std::size_t checked = 0;
+        for (Slot i = 0; i < s.slots(); ++i) {
+          if (!s.alive(i)) continue;
+          EXPECT_LE(norm(fast[i] - reference[i]), 1e-12 * magnitude[i])
+              << dim << "D periodic=" << periodic << " one_type=" << one_type << " slot " << i;
+          checked += magnitude[i] > 0 ? 1 : 0;
+        }
+        EXPECT_GT(checked, s.live() / 2);
+      }
 }
 
 TEST(Engine, NonFinitePositionStopsWithStepElementAndCell) {

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "sempp/forces/pair_resolve.hpp"
+#include "sempp/forces/short_kernel.hpp"
 
 namespace sempp {
 
@@ -38,21 +39,56 @@ Vec3 short_row_force(const ElementStore& s, const neighbors::VerletList& list, c
   return f;
 }
 
-template <int D>
-void compute_forces_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
-                        const Box& box, std::vector<Vec3>& force) {
+template <int D, bool kOneType>
+void short_forces_simd(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                       const Box& box, std::vector<Vec3>& force) {
   const std::size_t n = s.slots();
-  force.assign(n, Vec3{});
-  const PairTable& pt = *ff.pairs;
-  const std::vector<Wall>& walls = *ff.walls;
+  const LawArrays laws(*ff.pairs);
+  std::vector<double> phi(n), inv_phi2(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    phi[i] = signed_phi(s.phi[i], s.phi_state[i]);
+    inv_phi2[i] = 1.0 / (s.phi[i] * s.phi[i]);
+  }
+  ShortKernelInput in{s.position.data(), phi.data(), inv_phi2.data(), &laws, {0, 0, 0}, {0, 0, 0}};
+  for (int a = 0; a < D; ++a)
+    if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
 #pragma omp parallel for schedule(static)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
     if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
-    Vec3 f = short_row_force<D>(s, list, pt, box, i);
-    for (const Wall& w : walls) f += w.force(s.position[i]);
+    Vec3 f = short_row_force_simd<D, kOneType>(in, list, i);
+    for (const Wall& w : *ff.walls) f += w.force(s.position[i]);
     force[i] = f;
   }
+}
+
+template <int D>
+void short_forces_reference(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                            const Box& box, std::vector<Vec3>& force) {
+  const std::size_t n = s.slots();
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+    Vec3 f = short_row_force<D>(s, list, *ff.pairs, box, i);
+    for (const Wall& w : *ff.walls) f += w.force(s.position[i]);
+    force[i] = f;
+  }
+}
+
+template <int D>
+void compute_forces_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
+                        const Box& box, std::vector<Vec3>& force, ForceKernel kernel) {
+  const std::size_t n = s.slots();
+  force.assign(n, Vec3{});
+  const PairTable& pt = *ff.pairs;
+  if (kernel == ForceKernel::Reference)
+    short_forces_reference<D>(s, list, ff, box, force);
+  else if (pt.types() == 1)
+    short_forces_simd<D, true>(s, list, ff, box, force);
+  else
+    short_forces_simd<D, false>(s, list, ff, box, force);
   const auto& pairs = list.long_pairs();
   if (pairs.empty()) return;
   std::vector<Vec3> pair_force(pairs.size());
@@ -131,11 +167,11 @@ double stable_time_step_dim(const ElementStore& s, const neighbors::VerletList& 
 }  // namespace
 
 void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
-                    std::vector<Vec3>& force) {
+                    std::vector<Vec3>& force, ForceKernel kernel) {
   if (box.dim == 2)
-    compute_forces_dim<2>(s, list, ff, box, force);
+    compute_forces_dim<2>(s, list, ff, box, force, kernel);
   else
-    compute_forces_dim<3>(s, list, ff, box, force);
+    compute_forces_dim<3>(s, list, ff, box, force, kernel);
 }
 
 double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,

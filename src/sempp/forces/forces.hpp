@@ -18,9 +18,13 @@ struct ForceField {
   const std::vector<Wall>* walls = nullptr;
 };
 
-// force[i] = total force on slot i (N); dead slots and nuclei-free rows get their sums too.
+// Fast: the vectorised kernel (short_kernel.hpp); Reference: the scalar evaluators of
+// sem_pair.hpp pair by pair, the oracle the fast path is tested against.
+enum class ForceKernel { Fast, Reference };
+
+// force[i] = total force on slot i (N); zero for dead slots.
 void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
-                    std::vector<Vec3>& force);
+                    std::vector<Vec3>& force, ForceKernel kernel = ForceKernel::Fast);
 
 // Total potential energy (J): pairs V(r) - V(r_c) plus walls.
 double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,

@@ -18,6 +18,8 @@ PairTable::PairTable(const std::vector<TypeLaws>& types,
     : ntypes_(static_cast<int>(types.size())) {
   const int n = ntypes_;
   if (n < 1) throw InputError("at least one cell type is required");
+  if (n > kMaxTypes)
+    throw InputError("at most " + std::to_string(kMaxTypes) + " cell types are supported (got " + std::to_string(n) + ")");
   laws_.resize(static_cast<std::size_t>(n + n * n));
   for (int t = 0; t < n; ++t) {
     laws_[t] = potentials::MorseLaw::from(types[t].intra);

@@ -32,9 +32,14 @@ class PairTable {
 
   int types() const { return ntypes_; }
 
-  const potentials::MorseLaw& law(bool same_cell, int ta, int tb) const {
-    return laws_[same_cell ? ta : ntypes_ + ta * ntypes_ + tb];
-  }
+  // Index of the law between two elements: intra t for the same cell, n + a n + b otherwise.
+  int law_index(bool same_cell, int ta, int tb) const { return same_cell ? ta : ntypes_ + ta * ntypes_ + tb; }
+  const potentials::MorseLaw& law(bool same_cell, int ta, int tb) const { return laws_[law_index(same_cell, ta, tb)]; }
+  const potentials::MorseLaw& law(int index) const { return laws_[index]; }
+  int laws() const { return static_cast<int>(laws_.size()); }
+
+  // Law indices are stored per neighbour-list entry in one byte: n + n^2 <= 255.
+  static constexpr int kMaxTypes = 15;
   const potentials::MorseLaw& intra(int t) const { return laws_[t]; }
   const potentials::MorseLaw& inter(int ta, int tb) const { return laws_[ntypes_ + ta * ntypes_ + tb]; }
 

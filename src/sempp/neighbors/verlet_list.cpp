@@ -39,6 +39,7 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
   if (stride_ == 0) stride_ = 64;
   for (;;) {
     entries_.assign(n * stride_, 0);
+    law_.assign(n * stride_, 0);
     std::uint32_t needed = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : needed)
     for (std::size_t ii = 0; ii < n; ++ii) {
@@ -47,12 +48,16 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
       const Vec3 xi = build_position_[i];
       const int ti = s.type[i];
       Slot* out = entries_.data() + ii * stride_;
+      std::uint8_t* out_law = law_.data() + ii * stride_;
       std::uint32_t c = 0;
       grid.for_each_near(xi, 1, [&](Slot j) {
         if (j == i) return;
         const double rl = pt.reach(ti, s.type[j]) * cap_[i] * cap_[j] + skin_;
         if (norm2(box.minimum_image(xi - build_position_[j])) < rl * rl) {
-          if (c < stride_) out[c] = j;
+          if (c < stride_) {
+            out[c] = j;
+            out_law[c] = static_cast<std::uint8_t>(pt.law_index(s.cell[i] == s.cell[j], ti, s.type[j]));
+          }
           ++c;
         }
       });
@@ -117,11 +122,12 @@ bool VerletList::needs_rebuild(const ElementStore& s) const {
   return rebuild;
 }
 
-bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s) {
+bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s, const PairTable& pt) {
   build_position_.push_back(build_position_[parent]);
   cap_.push_back(cap_[parent]);
   count_.push_back(0);
   entries_.resize(static_cast<std::size_t>(child + 1) * stride_);
+  law_.resize(entries_.size());
   long_dirty_ = true;
   if (s.kind[child] == ElementKind::Nucleus) {
     ++nuclei_;
@@ -129,21 +135,24 @@ bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s) {
   }
   const std::uint32_t m = count_[parent];
   if (m + 1 > stride_) return false;
-  Slot* child_row = entries_.data() + static_cast<std::size_t>(child) * stride_;
-  const Slot* parent_row = row(parent);
-  std::copy(parent_row, parent_row + m, child_row);
-  child_row[m] = parent;
+  const std::size_t c0 = static_cast<std::size_t>(child) * stride_, p0 = static_cast<std::size_t>(parent) * stride_;
+  std::copy(entries_.begin() + p0, entries_.begin() + p0 + m, entries_.begin() + c0);
+  std::copy(law_.begin() + p0, law_.begin() + p0 + m, law_.begin() + c0);
+  entries_[c0 + m] = parent;
+  law_[c0 + m] = static_cast<std::uint8_t>(pt.law_index(true, s.type[child], s.type[child]));
   count_[child] = m + 1;
   for (std::uint32_t k = 0; k <= m; ++k) {
-    const Slot j = child_row[k];
+    const Slot j = entries_[c0 + k];
     if (count_[j] >= stride_) return false;
-    entries_[static_cast<std::size_t>(j) * stride_ + count_[j]++] = child;
+    const std::size_t e = static_cast<std::size_t>(j) * stride_ + count_[j]++;
+    entries_[e] = child;
+    law_[e] = static_cast<std::uint8_t>(pt.law_index(s.cell[j] == s.cell[child], s.type[j], s.type[child]));
   }
   return true;
 }
 
 std::size_t VerletList::bytes() const {
-  return entries_.capacity() * sizeof(Slot) + count_.capacity() * sizeof(std::uint32_t) +
+  return entries_.capacity() * sizeof(Slot) + law_.capacity() + count_.capacity() * sizeof(std::uint32_t) +
          long_pairs_.capacity() * sizeof(std::pair<Slot, Slot>) + build_position_.capacity() * sizeof(Vec3) +
          cap_.capacity() * sizeof(double);
 }

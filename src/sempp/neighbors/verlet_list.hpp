@@ -10,7 +10,9 @@
 // phi exceeds its cap (caps >= max(1, phi) let the cutoff grow with swelling, r_c max(1, phi)).
 // An element inserted at its parent's position takes the parent's build position and row
 // (add_copy), so growth and migration do not force a rebuild; removed (dead) slots stay listed
-// and exert no force until the next rebuild compacts the store.
+// and exert no force until the next rebuild compacts the store. Each short entry also stores the
+// index of its pair's law (intra or inter, by type), fixed at build: an element that changes cell
+// or type needs a rebuild.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -42,12 +44,13 @@ class VerletList {
 
   // Registers `child`, the newest slot, inserted at the position of `parent`. Returns false when a
   // row overflows; the list must then be rebuilt before forces are computed.
-  bool add_copy(Slot parent, Slot child, const ElementStore& s);
+  bool add_copy(Slot parent, Slot child, const ElementStore& s, const PairTable& pt);
 
   bool long_dirty() const { return long_dirty_; }
   void mark_long_dirty() { long_dirty_ = true; }
 
   const Slot* row(Slot i) const { return entries_.data() + static_cast<std::size_t>(i) * stride_; }
+  const std::uint8_t* law_row(Slot i) const { return law_.data() + static_cast<std::size_t>(i) * stride_; }
   std::uint32_t row_size(Slot i) const { return count_[i]; }
   std::uint32_t stride() const { return stride_; }
   const std::vector<std::pair<Slot, Slot>>& long_pairs() const { return long_pairs_; }
@@ -63,6 +66,7 @@ class VerletList {
   double skin_ = 0.0;
   std::uint32_t stride_ = 0;
   std::vector<Slot> entries_;
+  std::vector<std::uint8_t> law_;  // PairTable::law_index of each entry
   std::vector<std::uint32_t> count_;
   std::vector<std::pair<Slot, Slot>> long_pairs_;
   std::vector<Vec3> build_position_;

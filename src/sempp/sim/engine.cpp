@@ -46,7 +46,7 @@ Slot Engine::insert_copy(Slot parent, double ramp_duration) {
   elements.flags[child] = elements.flags[parent] & ~flag::kDead;
   elements.start_ramp(child, PhiState::Polymerizing, 1.0, time(), ramp_duration);
   ++cells[e.cell].elements;
-  if (!rebuild_requested_ && !list_.add_copy(parent, child, elements)) rebuild_requested_ = true;
+  if (!rebuild_requested_ && !list_.add_copy(parent, child, elements, config_.pairs)) rebuild_requested_ = true;
   return child;
 }
 

@@ -1,0 +1,35 @@
+// Element-steps per second of the engine on the workloads of ../shared/bench/README.md,
+// 1 and 2 threads. Run: build/release/bench/bench_engine (see bench/README.md).
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include "workloads.hpp"
+
+namespace {
+
+void run_workload(benchmark::State& state, bool cells) {
+  const int L = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  auto engine = sempp::bench::fcc_workload(L, cells);
+  engine->run(20);  // warm-up: first list build, memory
+  const auto builds = engine->neighbor_list().builds();
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    engine->step();
+    ++steps;
+  }
+  const double n = static_cast<double>(engine->elements.live());
+  state.counters["elements"] = n;
+  state.counters["element_steps_per_s"] = benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["rebuilds"] = static_cast<double>(engine->neighbor_list().builds() - builds);
+}
+
+void BM_OneCell(benchmark::State& state) { run_workload(state, false); }
+void BM_Cells1000(benchmark::State& state) { run_workload(state, true); }
+
+}  // namespace
+
+BENCHMARK(BM_OneCell)->ArgsProduct({{20, 40}, {1, 2}})->ArgNames({"L", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_Cells1000)->ArgsProduct({{20, 40}, {1, 2}})->ArgNames({"L", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,112 @@
+#pragma once
+// Vectorised sum of the SCE-SCE forces (F_p1 / F_p2, Eqs. 12-14) over one short-list row: the
+// same law as sem_pair.hpp, evaluated kLanes neighbours at a time without branches.
+//   E = exp(rho - rho k r^2 / phi^2),  F/r = force_pref E (2E - a),  a = alpha + 8 (1 - phi) dep,
+//   zero unless r^2 < r_c^2 max(1, phi^2) and phi > 0.
+// 1/phi^2 is precomputed per element (1/phi_i^2 1/phi_j^2 = 1/phi^2), the minimum image is
+// d - L round(d / L) with L = 0 on open axes.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "sempp/core/box.hpp"
+#include "sempp/core/element_store.hpp"
+#include "sempp/forces/pair_table.hpp"
+#include "sempp/forces/simd.hpp"
+#include "sempp/neighbors/verlet_list.hpp"
+
+namespace sempp {
+
+// Per-law coefficients as flat arrays indexed like PairTable's laws (intra t, inter n + a n + b).
+struct LawArrays {
+  std::vector<double> rho, rho_k, pref, alpha, rc2;
+  int types = 1;
+
+  explicit LawArrays(const PairTable& pt) : types(pt.types()) {
+    const int n = pt.types();
+    auto add = [&](const potentials::MorseLaw& law) {
+      rho.push_back(law.rho);
+      rho_k.push_back(law.rho * law.k);
+      pref.push_back(law.force_pref);
+      alpha.push_back(law.alpha);
+      rc2.push_back(law.r_cut * law.r_cut);
+    };
+    for (int t = 0; t < n; ++t) add(pt.intra(t));
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) add(pt.inter(a, b));
+  }
+};
+
+struct ShortKernelInput {
+  const Vec3* pos;
+  const double* phi;       // phi, with the sign bit set for a depolymerizing element (-0.0 included)
+  const double* inv_phi2;  // 1/phi^2 (inf at phi = 0)
+  const LawArrays* laws;
+  double L[3], inv_L[3];   // periodic lengths, 0 on open axes
+};
+
+// phi with the depolymerizing flag in its sign bit, so one load carries both.
+inline double signed_phi(double phi, PhiState state) { return state == PhiState::Depolymerizing ? -phi : phi; }
+
+template <int D, bool kOneType>
+Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletList& list, Slot i) {
+  using simd::vd;
+  using simd::vi;
+  constexpr int W = simd::kLanes;
+  const Vec3 xi = in.pos[i];
+  const double q_i = in.phi[i], ip_i = in.inv_phi2[i];
+  const double phi_i = std::abs(q_i), dep_i = std::signbit(q_i) ? 1.0 : 0.0;
+  const LawArrays& L = *in.laws;
+  const Slot* row = list.row(i);
+  const std::uint8_t* law_row = list.law_row(i);
+  const std::uint32_t m = list.row_size(i);
+  vd fx{}, fy{}, fz{};
+  for (std::uint32_t k = 0; k < m; k += W) {
+    vd xj, yj, zj{}, qj, ipj;
+    vi law, valid;
+    for (int l = 0; l < W; ++l) {
+      const bool in_row = k + l < m;
+      const Slot j = in_row ? row[k + l] : i;  // padding: i itself, masked out
+      const Vec3 p = in.pos[j];
+      xj[l] = p.x, yj[l] = p.y;
+      if constexpr (D == 3) zj[l] = p.z;
+      qj[l] = in.phi[j], ipj[l] = in.inv_phi2[j];
+      law[l] = in_row ? law_row[k + l] : 0;
+      valid[l] = in_row ? -1 : 0;
+    }
+    vd rho, rho_k, pref, alpha, rc2;
+    if constexpr (kOneType) {  // law 0: intra, law 1: inter
+      const vi intra = law == 0;
+      rho = simd::select(intra, simd::broadcast(L.rho[0]), simd::broadcast(L.rho[1]));
+      rho_k = simd::select(intra, simd::broadcast(L.rho_k[0]), simd::broadcast(L.rho_k[1]));
+      pref = simd::select(intra, simd::broadcast(L.pref[0]), simd::broadcast(L.pref[1]));
+      alpha = simd::select(intra, simd::broadcast(L.alpha[0]), simd::broadcast(L.alpha[1]));
+      rc2 = simd::select(intra, simd::broadcast(L.rc2[0]), simd::broadcast(L.rc2[1]));
+    } else {
+      for (int l = 0; l < W; ++l) {
+        const auto li = static_cast<std::size_t>(law[l]);
+        rho[l] = L.rho[li], rho_k[l] = L.rho_k[li], pref[l] = L.pref[li], alpha[l] = L.alpha[li], rc2[l] = L.rc2[li];
+      }
+    }
+    vd dx = xi.x - xj, dy = xi.y - yj, dz = xi.z - zj;
+    dx -= in.L[0] * simd::round_nearest(dx * in.inv_L[0]);
+    dy -= in.L[1] * simd::round_nearest(dy * in.inv_L[1]);
+    if constexpr (D == 3) dz -= in.L[2] * simd::round_nearest(dz * in.inv_L[2]);
+    else dz = vd{};
+    const vd r2 = dx * dx + dy * dy + dz * dz;
+    const vi qbits = (vi)qj;  // bit cast (GCC vector extension)
+    const vi dep_j = qbits < 0;  // sign bit
+    const vi abs_bits = qbits & 0x7fffffffffffffffLL;
+    const vd phi = phi_i * (vd)abs_bits;
+    const vd dep = simd::select(dep_j, simd::broadcast(1.0), simd::broadcast(dep_i));
+    const vd e = simd::exp(rho - rho_k * r2 * (ip_i * ipj));
+    const vd a = alpha + dep * (8.0 * (1.0 - phi));
+    const vd fr = pref * e * (2.0 * e - a);
+    const vi ok = valid & (r2 < rc2 * simd::max(simd::broadcast(1.0), phi * phi)) & (phi > 0.0);
+    const vd f = simd::select(ok, fr, vd{});
+    fx += f * dx, fy += f * dy, fz += f * dz;
+  }
+  return {simd::sum(fx), simd::sum(fy), D == 3 ? simd::sum(fz) : 0.0};
+}
+
+}  // namespace sempp
