@@ -51,6 +51,7 @@ void add_forces_command(CLI::App& app) {
     double from = 0.0;
     double to = -1.0;
     int points = 251;
+    bool energy = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("forces", "Tabulate a force law as CSV r,force (positive = repulsive)");
@@ -69,6 +70,7 @@ void add_forces_command(CLI::App& app) {
   cmd->add_option("--from", opt->from, "First r")->capture_default_str();
   cmd->add_option("--to", opt->to, "Last r (default: the law's cutoff)");
   cmd->add_option("--points", opt->points, "Number of rows")->capture_default_str();
+  cmd->add_flag("--energy", opt->energy, "Add a column energy = V(r) - V(r_c)");
   cmd->callback([opt, phi] {
     const Options& o = *opt;
     const potentials::MorseLaw law = potentials::MorseLaw::from(o.p);
@@ -88,12 +90,17 @@ void add_forces_command(CLI::App& app) {
     const double to = o.to >= 0.0 ? o.to : range;
     require(to > o.from, "to", "> from = " + format_double(o.from), to);
     require(o.from >= 0.0, "from", ">= 0", o.from);
-    std::cout << "r,force\n";
+    std::cout << (o.energy ? "r,force,energy\n" : "r,force\n");
     for (int k = 0; k < o.points; ++k) {
       const double r = o.from + (to - o.from) * k / (o.points - 1);
+      const bool p2 = o.law == "p2";
       const double f = nucleus ? potentials::nucleus_force(law, ns, r, phi_pair)
-                               : r * potentials::sem_force_over_r(law, r * r, phi_pair, o.law == "p2");
-      std::cout << format_double(r) << "," << format_double(f) << "\n";
+                               : r * potentials::sem_force_over_r(law, r * r, phi_pair, p2);
+      std::cout << format_double(r) << "," << format_double(f);
+      if (o.energy)
+        std::cout << "," << format_double(nucleus ? potentials::nucleus_energy(law, ns, r, phi_pair)
+                                                  : potentials::sem_energy(law, r * r, phi_pair, p2));
+      std::cout << "\n";
     }
   });
 }

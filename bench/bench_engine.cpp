@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <utility>
+
 #include "workloads.hpp"
 
 namespace {
@@ -29,7 +31,25 @@ void BM_Cells1000(benchmark::State& state) { run_workload(state, true); }
 
 }  // namespace
 
-BENCHMARK(BM_OneCell)->ArgsProduct({{20, 40}, {1, 2}})->ArgNames({"L", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_Cells1000)->ArgsProduct({{20, 40}, {1, 2}})->ArgNames({"L", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// As in the LAMMPS baseline: 300 timed steps at L = 20 (32,000 elements), 100 at L = 40 (256,000).
+void register_all() {
+  using Fn = void (*)(benchmark::State&);
+  for (auto [name, fn] : {std::pair<const char*, Fn>{"OneCell", BM_OneCell}, std::pair<const char*, Fn>{"Cells1000", BM_Cells1000}})
+    for (int L : {20, 40})
+      for (int threads : {1, 2})
+        benchmark::RegisterBenchmark(name, fn)
+            ->Args({L, threads})
+            ->ArgNames({"L", "threads"})
+            ->Iterations(L <= 20 ? 300 : 100)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+}
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

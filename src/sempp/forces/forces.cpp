@@ -41,22 +41,28 @@ Vec3 short_row_force(const ElementStore& s, const neighbors::VerletList& list, c
 
 template <int D, bool kOneType>
 void short_forces_simd(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
-                       const Box& box, std::vector<Vec3>& force) {
+                       const Box& box, std::vector<Vec3>& force, ForceWorkspace& work) {
   const std::size_t n = s.slots();
   const LawArrays laws(*ff.pairs);
-  std::vector<double> phi(n), inv_phi2(n);
+  work.signed_phi.resize(n);
+  work.inv_phi2.resize(n);
+  double* phi = work.signed_phi.data();
+  double* inv_phi2 = work.inv_phi2.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     phi[i] = signed_phi(s.phi[i], s.phi_state[i]);
     inv_phi2[i] = 1.0 / (s.phi[i] * s.phi[i]);
   }
-  ShortKernelInput in{s.position.data(), phi.data(), inv_phi2.data(), &laws, {0, 0, 0}, {0, 0, 0}};
+  ShortKernelInput in{s.position.data(), phi, inv_phi2, &laws, {0, 0, 0}, {0, 0, 0}};
   for (int a = 0; a < D; ++a)
     if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
 #pragma omp parallel for schedule(static)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
+      force[i] = Vec3{};
+      continue;
+    }
     Vec3 f = short_row_force_simd<D, kOneType>(in, list, i);
     for (const Wall& w : *ff.walls) f += w.force(s.position[i]);
     force[i] = f;
@@ -70,7 +76,10 @@ void short_forces_reference(const ElementStore& s, const neighbors::VerletList& 
 #pragma omp parallel for schedule(static)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
+      force[i] = Vec3{};
+      continue;
+    }
     Vec3 f = short_row_force<D>(s, list, *ff.pairs, box, i);
     for (const Wall& w : *ff.walls) f += w.force(s.position[i]);
     force[i] = f;
@@ -79,19 +88,19 @@ void short_forces_reference(const ElementStore& s, const neighbors::VerletList& 
 
 template <int D>
 void compute_forces_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
-                        const Box& box, std::vector<Vec3>& force, ForceKernel kernel) {
-  const std::size_t n = s.slots();
-  force.assign(n, Vec3{});
+                        const Box& box, std::vector<Vec3>& force, ForceWorkspace& work, ForceKernel kernel) {
+  force.resize(s.slots());  // every slot is written below
   const PairTable& pt = *ff.pairs;
   if (kernel == ForceKernel::Reference)
     short_forces_reference<D>(s, list, ff, box, force);
   else if (pt.types() == 1)
-    short_forces_simd<D, true>(s, list, ff, box, force);
+    short_forces_simd<D, true>(s, list, ff, box, force, work);
   else
-    short_forces_simd<D, false>(s, list, ff, box, force);
+    short_forces_simd<D, false>(s, list, ff, box, force, work);
   const auto& pairs = list.long_pairs();
   if (pairs.empty()) return;
-  std::vector<Vec3> pair_force(pairs.size());
+  std::vector<Vec3>& pair_force = work.pair_force;
+  pair_force.resize(pairs.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto [a, b] = pairs[k];
@@ -167,11 +176,17 @@ double stable_time_step_dim(const ElementStore& s, const neighbors::VerletList& 
 }  // namespace
 
 void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
-                    std::vector<Vec3>& force, ForceKernel kernel) {
+                    std::vector<Vec3>& force, ForceWorkspace& work, ForceKernel kernel) {
   if (box.dim == 2)
-    compute_forces_dim<2>(s, list, ff, box, force, kernel);
+    compute_forces_dim<2>(s, list, ff, box, force, work, kernel);
   else
-    compute_forces_dim<3>(s, list, ff, box, force, kernel);
+    compute_forces_dim<3>(s, list, ff, box, force, work, kernel);
+}
+
+void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
+                    std::vector<Vec3>& force, ForceKernel kernel) {
+  ForceWorkspace work;
+  compute_forces(s, list, ff, box, force, work, kernel);
 }
 
 double potential_energy(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,

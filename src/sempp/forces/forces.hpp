@@ -22,7 +22,15 @@ struct ForceField {
 // sem_pair.hpp pair by pair, the oracle the fast path is tested against.
 enum class ForceKernel { Fast, Reference };
 
+// Buffers reused from step to step (no allocation in the step loop).
+struct ForceWorkspace {
+  std::vector<double> signed_phi, inv_phi2;  // per element, for the fast kernel
+  std::vector<Vec3> pair_force;              // per long pair
+};
+
 // force[i] = total force on slot i (N); zero for dead slots.
+void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
+                    std::vector<Vec3>& force, ForceWorkspace& work, ForceKernel kernel = ForceKernel::Fast);
 void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
                     std::vector<Vec3>& force, ForceKernel kernel = ForceKernel::Fast);
 

@@ -116,7 +116,7 @@ void Engine::refresh_lists() {
 
 void Engine::compute_forces() {
   refresh_lists();
-  sempp::compute_forces(elements, list_, force_field(), config_.box, force_);
+  sempp::compute_forces(elements, list_, force_field(), config_.box, force_, force_work_);
 }
 
 double Engine::potential_energy() {

@@ -85,6 +85,7 @@ class Engine {
   EngineConfig config_;
   neighbors::VerletList list_;
   std::vector<Vec3> force_;
+  ForceWorkspace force_work_;
   std::vector<Slot> killed_;
   std::uint64_t step_ = 0, step_origin_ = 0;
   double time_origin_ = 0.0;
