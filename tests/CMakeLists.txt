@@ -26,3 +26,7 @@ sempp_test(test_relaxation unit/test_relaxation.cpp)
 add_executable(test_validation validation/test_validation.cpp)
 target_link_libraries(test_validation PRIVATE sempp GTest::gtest_main)
 gtest_discover_tests(test_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+add_test(NAME cli_physics COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_physics.py
+                                  $<TARGET_FILE:sempp_cli> ${CMAKE_CURRENT_SOURCE_DIR}/potentials)
+set_tests_properties(cli_physics PROPERTIES LABELS unit)
