@@ -6,5 +6,8 @@ namespace sempp::cli {
 
 void add_params_command(CLI::App& app);
 void add_forces_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+void add_schema_command(CLI::App& app);
 
 }  // namespace sempp::cli

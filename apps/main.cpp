@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   sempp::cli::add_params_command(app);
   sempp::cli::add_forces_command(app);
+  sempp::cli::add_run_command(app);
+  sempp::cli::add_check_command(app);
+  sempp::cli::add_schema_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

@@ -10,8 +10,24 @@ add_library(sempp
   sempp/integrate/brownian.cpp
   sempp/sim/engine.cpp
   sempp/sim/initial_state.cpp
+  sempp/sim/schema.cpp
+  sempp/sim/scenario_schema.cpp
+  sempp/sim/process.cpp
+  sempp/sim/processes/growth.cpp
+  sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(sempp SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options mvec)
 target_compile_definitions(sempp PUBLIC SEMPP_VERSION="${PROJECT_VERSION}")
+
+# File formats and output: scenario files, frames, tables, checkpoints.
+add_library(sempp_io
+  sempp/io/units.cpp
+  sempp/io/scenario_file.cpp
+  sempp/io/files.cpp
+  sempp/io/vtk.cpp
+  sempp/io/checkpoint.cpp
+  sempp/io/run.cpp
+)
+target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLIB nlohmann_json::nlohmann_json)

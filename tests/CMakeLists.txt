@@ -30,3 +30,8 @@ gtest_discover_tests(test_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vali
 add_test(NAME cli_physics COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_physics.py
                                   $<TARGET_FILE:sempp_cli> ${CMAKE_CURRENT_SOURCE_DIR}/potentials)
 set_tests_properties(cli_physics PROPERTIES LABELS unit)
+
+# `sempp run` end to end: outputs, VTK frames, resume after SIGKILL, full disk, bad input, docs.
+add_test(NAME scenario_runs COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_run.py
+                                    $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)

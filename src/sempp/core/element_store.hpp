@@ -48,6 +48,10 @@ class ElementStore {
     f(position), f(id), f(cell), f(type), f(kind), f(radius), f(drag), f(phi), f(phi_state);
     f(ramp_from), f(ramp_to), f(ramp_start), f(ramp_duration), f(flags);
   }
+  template <class F>
+  void for_each_column(F&& f) const {
+    const_cast<ElementStore*>(this)->for_each_column([&](const auto& column) { f(column); });
+  }
 
   std::size_t slots() const { return id.size(); }
   std::size_t live() const { return slots() - dead_; }

@@ -64,9 +64,10 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
       count_[i] = std::min(c, stride_);
       needed = std::max(needed, c);
     }
-    // Headroom for insertions next to a row's owner between rebuilds.
-    const std::uint32_t want = needed + needed / 4 + 8;
-    if (needed + 4 <= stride_ && stride_ <= 2 * want) break;
+    // Headroom for insertions between rebuilds. The stride is a function of this build alone (not
+    // of earlier ones), so a run resumed from a checkpoint overflows its rows at the same steps.
+    const std::uint32_t want = (needed + needed / 4 + 8 + 15) / 16 * 16;
+    if (stride_ == want) break;
     stride_ = want;
   }
 }

@@ -62,12 +62,15 @@ void Engine::remove_now(Slot s) {
 
 void Engine::set_dt(double dt) {
   require(dt > 0.0, "dt", "> 0 s", dt);
+  if (dt == config_.dt) return;  // keep the clock's origin: t is then the same in a resumed run
   time_origin_ = time();
   step_origin_ = step_;
   config_.dt = dt;
 }
 
-void Engine::restore_clock(std::uint64_t step, std::uint64_t step_origin, double time_origin) {
+void Engine::restore_clock(std::uint64_t step, std::uint64_t step_origin, double time_origin, double dt) {
+  require(dt > 0.0, "dt", "> 0 s", dt);
+  config_.dt = dt;
   step_ = step;
   step_origin_ = step_origin;
   time_origin_ = time_origin;

@@ -71,9 +71,11 @@ class Engine {
 
   const neighbors::VerletList& neighbor_list() const { return list_; }
   void request_rebuild() { rebuild_requested_ = true; }
+  // Compacts, sorts and rebuilds the neighbour lists now (before a checkpoint).
+  void rebuild_now() { full_rebuild(); }
 
   // Restores the clock (checkpoints).
-  void restore_clock(std::uint64_t step, std::uint64_t step_origin, double time_origin);
+  void restore_clock(std::uint64_t step, std::uint64_t step_origin, double time_origin, double dt);
   std::uint64_t step_origin() const { return step_origin_; }
   double time_origin() const { return time_origin_; }
 

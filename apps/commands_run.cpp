@@ -1,0 +1,83 @@
+// `sempp run`, `sempp check` and `sempp schema`: scenario files.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/io/run.hpp"
+#include "sempp/io/scenario_file.hpp"
+#include "sempp/sim/schema.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp::cli {
+
+void add_run_command(CLI::App& app) {
+  auto opt = std::make_shared<io::RunOptions>();
+  auto seed = std::make_shared<std::uint64_t>(0);
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario file; writes frames, tables and checkpoints");
+  cmd->add_option("file", opt->scenario_path, "Scenario file (TOML)")->required();
+  cmd->add_option("--out", opt->out_dir, "Output directory (default: out/<file stem>)");
+  cmd->add_option("--threads", opt->threads, "Threads (default: all cores)");
+  auto* seed_opt = cmd->add_option("--seed", *seed, "Seed, overrides system.seed");
+  cmd->add_option("--set", opt->overrides, "Override a value: KEY.PATH=VALUE (repeatable), e.g. stages.relax.dt=1e-4")
+      ->take_all();
+  cmd->add_flag("--resume", opt->resume, "Continue the run in the output directory from its last checkpoint");
+  cmd->add_flag("--force", opt->force, "Overwrite an existing run in the output directory");
+  cmd->callback([opt, seed, seed_opt] {
+    if (seed_opt->count() > 0) opt->seed = *seed;
+    io::run_scenario(*opt);
+    std::cout << "sempp: run finished, output in " << io::output_directory(*opt) << "\n";
+  });
+}
+
+void add_check_command(CLI::App& app) {
+  auto file = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  CLI::App* cmd = app.add_subcommand("check", "Validate a scenario file and print its derived parameters");
+  cmd->add_option("file", *file, "Scenario file (TOML)")->required();
+  cmd->add_option("--set", *overrides, "Override a value: KEY.PATH=VALUE (repeatable)")->take_all();
+  cmd->callback([file, overrides] {
+    const io::LoadedScenario loaded = io::load_scenario(*file, *overrides);
+    const Scenario& s = loaded.scenario;
+    std::vector<potentials::ScaledParams> scaled;
+    const EngineConfig cfg = engine_config(s, scaled);
+    std::cout << *file << ": valid " << s.system.dimension << "D scenario\n\ncell types (Eq. 6):\n";
+    for (std::size_t t = 0; t < s.types.size(); ++t) {
+      const auto& p = scaled[t];
+      std::cout << "  " << s.types[t].name << ": N = " << s.types[t].elements << ", r_eq = " << format_double(p.r_eq)
+                << " m, eta = " << format_double(p.eta) << " N s/m, kappa = " << format_double(p.kappa)
+                << " N/m, u0_intra = " << format_double(p.u0) << " J, u0_inter = "
+                << format_double(p.u0 * s.types[t].inter_strength) << " J\n";
+      if (s.system.noise.diffusion)
+        std::cout << "    noise: D = " << format_double(*s.system.noise.diffusion) << " m^2/s\n";
+      else if (s.system.noise.temperature.value_or(0) > 0)
+        std::cout << "    noise: D = k_B T / eta = " << format_double(kBoltzmann * *s.system.noise.temperature / p.eta)
+                  << " m^2/s at T = " << format_double(*s.system.noise.temperature) << " K\n";
+    }
+    std::cout << "\nneighbour lists: skin = " << format_double(cfg.skin) << " m\n";
+    Simulation sim(s);
+    std::cout << "initial state: " << sim.engine().cells.size() << " cells, " << sim.engine().elements.live()
+              << " elements\n";
+    const double bound = sim.engine().stable_time_step();
+    std::cout << "stability bound of the initial state (noise-free Euler, docs/model.md): dt < "
+              << format_double(bound) << " s\n\nstages:\n";
+    for (std::size_t k = 0; k < s.stages.size(); ++k) {
+      const StageDef& st = s.stages[k];
+      std::cout << "  " << k << " " << st.name << ": " << format_double(st.duration) << " s, dt = " << format_double(st.dt)
+                << " s, " << sim.stage_steps(k) << " steps";
+      if (!st.processes.empty()) {
+        std::cout << ", processes:";
+        for (const auto& p : st.processes) std::cout << " " << p;
+      }
+      if (st.dt > bound) std::cout << "  (dt above the initial stability bound)";
+      std::cout << "\n";
+    }
+  });
+}
+
+void add_schema_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("schema", "Print the reference of every scenario key (Markdown)");
+  cmd->callback([] { std::cout << scenario_schema().markdown(); });
+}
+
+}  // namespace sempp::cli

@@ -1,0 +1,38 @@
+#pragma once
+// File helpers: atomic writes (temporary file, then rename, so a reader never sees a truncated
+// file and the previous version survives a failed write) and errors that name the file.
+#include <string>
+#include <string_view>
+
+namespace sempp::io {
+
+// Writes `bytes` to `path` atomically; throws RuntimeError("cannot write PATH: reason").
+void write_file_atomic(const std::string& path, std::string_view bytes);
+
+std::string read_file(const std::string& path);  // throws RuntimeError
+bool file_exists(const std::string& path);
+
+// Appends to a file, throwing on any failure (full disk, ...).
+class AppendFile {
+ public:
+  AppendFile() = default;
+  AppendFile(const std::string& path, bool truncate);
+  ~AppendFile();
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+  void write(std::string_view text);
+  void flush();                 // to the operating system; throws on failure
+  std::uint64_t size() const { return size_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::string buffer_;
+  std::uint64_t size_ = 0;  // bytes written so far, buffered included
+};
+
+// Truncates a file to `size` bytes (resume).
+void truncate_file(const std::string& path, std::uint64_t size);
+
+}  // namespace sempp::io

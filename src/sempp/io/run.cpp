@@ -1,0 +1,278 @@
+#include "sempp/io/run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sempp/core/error.hpp"
+#include "sempp/io/checkpoint.hpp"
+#include "sempp/io/files.hpp"
+#include "sempp/io/scenario_file.hpp"
+#include "sempp/io/vtk.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string now_iso() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string duration_text(double seconds) {
+  const long s = std::lround(seconds);
+  std::ostringstream o;
+  if (s >= 3600) o << s / 3600 << "h" << (s % 3600) / 60 << "m";
+  else if (s >= 60) o << s / 60 << "m" << s % 60 << "s";
+  else o << s << "s";
+  return o.str();
+}
+
+class RunOutput final : public RunObserver {
+ public:
+  RunOutput(std::string dir, const LoadedScenario& loaded, const RunOptions& options, const Checkpoint* resume)
+      : dir_(std::move(dir)), scenario_json_(to_json_text(loaded.resolved)), options_(options) {
+    const bool resuming = resume != nullptr;
+    if (resuming) {
+      truncate_file(path("observables.csv"), resume->meta.observables_bytes);
+      truncate_file(path("cells.csv"), resume->meta.cells_bytes);
+      frames_ = resume->meta.frames;
+      if (file_exists(path("manifest.json"))) {
+        manifest_ = nlohmann::json::parse(read_file(path("manifest.json")), nullptr, false);
+        if (manifest_.is_discarded()) manifest_ = {};
+      }
+      manifest_["resumed"].push_back(now_iso());
+    } else {
+      manifest_["started"] = now_iso();
+      manifest_["stages"] = nlohmann::json::array();
+    }
+    observables_ = std::make_unique<AppendFile>(path("observables.csv"), !resuming);
+    cells_ = std::make_unique<AppendFile>(path("cells.csv"), !resuming);
+    header_written_ = resuming;
+    manifest_["sempp_version"] = SEMPP_VERSION;
+    manifest_["scenario_file"] = options.scenario_path;
+    manifest_["scenario"] = nlohmann::json::parse(scenario_json_);
+    manifest_["overrides"] = options.overrides;
+    manifest_["seed"] = loaded.scenario.system.seed;
+    manifest_["threads"] = omp_get_max_threads();
+    manifest_["status"] = "running";
+    write_manifest();
+    show_progress_ = options.progress.value_or(::isatty(STDERR_FILENO) == 1);
+    write_file_atomic(path("scenario.toml"), to_toml_text(loaded.resolved) + "\n");
+  }
+
+  void stage_begin(const Simulation& sim) override {
+    stage_clock_ = Clock::now();
+    stage_first_step_ = sim.engine().step_index();
+  }
+
+  void stage_end(const Simulation& sim) override {
+    const double wall = seconds_since(stage_clock_);
+    const auto steps = sim.engine().step_index() - stage_first_step_;
+    const StageDef& st = sim.scenario().stages[sim.stage()];
+    nlohmann::json entry = {{"name", st.name},
+                            {"steps", steps},
+                            {"wall_seconds", wall},
+                            {"steps_per_second", wall > 0 ? static_cast<double>(steps) / wall : 0.0}};
+    if (resumed_stage_ == sim.stage()) entry["resumed"] = true;
+    manifest_["stages"].push_back(entry);
+    write_manifest();
+    if (show_progress_) {
+      std::fprintf(stderr, "\r\033[K[%zu/%zu %s] done: %llu steps in %s\n", sim.stage() + 1, sim.scenario().stages.size(),
+                   st.name.c_str(), static_cast<unsigned long long>(steps), duration_text(wall).c_str());
+    }
+  }
+
+  void frame(const Simulation& sim) override {
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/frame_%06llu.vtp", static_cast<unsigned long long>(sim.frames_written()));
+    write_file_atomic(path(name), vtp_frame(sim));
+    frames_.emplace_back(sim.engine().time(), fs::path(name).filename().string());
+    write_file_atomic(path("frames/trajectory.pvd"), pvd_collection(frames_));
+  }
+
+  void observables(const Simulation& sim) override {
+    const Observation o = sim.observe();
+    const int dim = sim.scenario().system.dimension;
+    if (!header_written_) {
+      std::string h;
+      for (const auto& [name, v] : o.system) {
+        if (!h.empty()) h += ',';
+        h += name;
+      }
+      observables_->write(h + "\n");
+      cells_->write(dim == 3 ? "time,cell,type,elements,x,y,z,rg\n" : "time,cell,type,elements,x,y,rg\n");
+      header_written_ = true;
+    }
+    std::string row;
+    for (const auto& [name, v] : o.system) {
+      if (!row.empty()) row += ',';
+      row += format_double(v);
+    }
+    observables_->write(row + "\n");
+    const std::string t = format_double(sim.engine().time());
+    std::string rows;
+    for (const auto& c : o.cells) {
+      rows += t + "," + std::to_string(c.cell) + "," + std::to_string(c.type) + "," + std::to_string(c.elements) + "," +
+              format_double(c.centroid.x) + "," + format_double(c.centroid.y) + "," +
+              (dim == 3 ? format_double(c.centroid.z) + "," : "") + format_double(c.rg) + "\n";
+    }
+    cells_->write(rows);
+  }
+
+  void checkpoint(const Simulation& sim) override {
+    observables_->flush();
+    cells_->flush();
+    Checkpoint c;
+    c.meta.scenario_json = scenario_json_;
+    c.meta.observables_bytes = observables_->size();
+    c.meta.cells_bytes = cells_->size();
+    c.meta.frames = frames_;
+    c.state = sim.save_state();
+    write_file_atomic(path("checkpoint/state.ckpt"), encode_checkpoint(c));
+  }
+
+  void progress(const Simulation& sim) override {
+    if (!show_progress_ || (++calls_ & 63) != 0) return;
+    const auto now = Clock::now();
+    if (now - last_print_ < std::chrono::milliseconds(500)) return;
+    last_print_ = now;
+    const StageDef& st = sim.scenario().stages[sim.stage()];
+    const double rate = static_cast<double>(sim.engine().step_index() - stage_first_step_) / seconds_since(stage_clock_);
+    const double left = static_cast<double>(sim.stage_steps(sim.stage()) - sim.stage_step()) / std::max(rate, 1e-9);
+    std::fprintf(stderr, "\r\033[K[%zu/%zu %s] t = %.4g s of %.4g s | %.0f steps/s | %llu elements | ETA %s",
+                 sim.stage() + 1, sim.scenario().stages.size(), st.name.c_str(), static_cast<double>(sim.stage_step()) * st.dt,
+                 st.duration, rate, static_cast<unsigned long long>(sim.engine().elements.live()),
+                 duration_text(left).c_str());
+  }
+
+  void finish() {
+    observables_->flush();
+    cells_->flush();
+    manifest_["finished"] = now_iso();
+    manifest_["status"] = "finished";
+    double wall = 0;
+    for (const auto& s : manifest_["stages"]) wall += s["wall_seconds"].get<double>();
+    manifest_["wall_seconds"] = wall;
+    write_manifest();
+  }
+
+  void fail(const std::string& message) {
+    manifest_["status"] = "failed";
+    manifest_["error"] = message;
+    try {
+      write_manifest();
+    } catch (...) {
+    }
+  }
+
+  void mark_resumed_stage(std::size_t stage) { resumed_stage_ = stage; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  }
+  std::string path(const std::string& rel) const { return (fs::path(dir_) / rel).string(); }
+  void write_manifest() { write_file_atomic(path("manifest.json"), manifest_.dump(2) + "\n"); }
+
+  std::string dir_;
+  std::string scenario_json_;
+  RunOptions options_;
+  nlohmann::json manifest_;
+  std::unique_ptr<AppendFile> observables_, cells_;
+  bool header_written_ = false;
+  std::vector<std::pair<double, std::string>> frames_;
+  bool show_progress_ = false;
+  Clock::time_point stage_clock_ = Clock::now(), last_print_{};
+  std::uint64_t stage_first_step_ = 0, calls_ = 0;
+  std::size_t resumed_stage_ = ~std::size_t{0};
+};
+
+void prepare_directory(const std::string& dir, bool resume, bool force) {
+  std::error_code ec;
+  const bool had_run = fs::exists(fs::path(dir) / "manifest.json", ec);
+  if (!resume && had_run && !force)
+    throw InputError("output directory " + dir + " already holds a run: use --resume to continue it or --force to "
+                     "overwrite it");
+  if (resume && !fs::exists(fs::path(dir) / "checkpoint" / "state.ckpt", ec))
+    throw InputError("cannot resume: no checkpoint at " + (fs::path(dir) / "checkpoint" / "state.ckpt").string());
+  if (!resume && had_run) {  // --force: clear the old run's files, keep anything else
+    for (const char* f : {"manifest.json", "observables.csv", "cells.csv", "scenario.toml"}) fs::remove(fs::path(dir) / f, ec);
+    fs::remove_all(fs::path(dir) / "frames", ec);
+    fs::remove_all(fs::path(dir) / "checkpoint", ec);
+  }
+  for (const char* sub : {"", "frames", "checkpoint"}) {
+    fs::create_directories(fs::path(dir) / sub, ec);
+    if (ec) throw InputError("cannot create output directory " + (fs::path(dir) / sub).string() + ": " + ec.message());
+  }
+  // Writable? Probe with a real write, before any simulation work.
+  try {
+    const std::string probe = (fs::path(dir) / ".write-test").string();
+    write_file_atomic(probe, "ok\n");
+    fs::remove(probe, ec);
+  } catch (const RuntimeError& e) {
+    throw InputError(std::string("output directory is not writable: ") + e.what());
+  }
+}
+
+}  // namespace
+
+std::string output_directory(const RunOptions& o) {
+  if (!o.out_dir.empty()) return o.out_dir;
+  return (fs::path("out") / fs::path(o.scenario_path).stem()).string();
+}
+
+void run_scenario(const RunOptions& options) {
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit then fails the write with EFBIG, reported like a full disk
+  std::vector<std::string> overrides = options.overrides;
+  if (options.seed) overrides.push_back("system.seed=" + std::to_string(*options.seed));
+  const LoadedScenario loaded = load_scenario(options.scenario_path, overrides);
+  if (options.threads < 0) throw InputError("--threads must be >= 1 (got " + std::to_string(options.threads) + ")");
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+
+  std::string initial;
+  if (loaded.scenario.initial_checkpoint) {
+    fs::path p(*loaded.scenario.initial_checkpoint);
+    if (p.is_relative()) p = fs::path(options.scenario_path).parent_path() / p;
+    if (!file_exists(p.string())) throw InputError("initial.checkpoint: no file " + p.string());
+    initial = decode_checkpoint(read_file(p.string()), p.string()).state;
+  }
+  const std::string dir = output_directory(options);
+  std::optional<Checkpoint> resume;
+  if (options.resume) {
+    const std::string ck = (fs::path(dir) / "checkpoint" / "state.ckpt").string();
+    if (!file_exists(ck)) throw InputError("cannot resume: no checkpoint at " + ck);
+    resume = decode_checkpoint(read_file(ck), ck);
+    if (resume->meta.scenario_json != to_json_text(loaded.resolved))
+      throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck);
+  }
+  Simulation sim(loaded.scenario, initial);
+  if (resume) sim.load_state(resume->state);
+  prepare_directory(dir, options.resume, options.force);
+
+  RunOutput out(dir, loaded, options, resume ? &*resume : nullptr);
+  if (resume) out.mark_resumed_stage(sim.stage());
+  try {
+    sim.run(out);
+  } catch (const std::exception& e) {
+    out.fail(e.what());
+    throw;
+  }
+  out.finish();
+}
+
+}  // namespace sempp::io

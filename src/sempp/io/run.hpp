@@ -1,0 +1,35 @@
+#pragma once
+// `sempp run`: a scenario run with its output directory
+//
+//   manifest.json     version, resolved scenario, seed, threads, times, steps/s per stage
+//   scenario.toml     the resolved scenario (every key, defaults included, SI units)
+//   frames/           frame_NNNNNN.vtp (VTK PolyData) and trajectory.pvd (open this in ParaView)
+//   observables.csv   whole-system time series
+//   cells.csv         per-cell time series, long format
+//   checkpoint/       state.ckpt: the complete state, for --resume
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sempp::io {
+
+struct RunOptions {
+  std::string scenario_path;
+  std::string out_dir;  // default: out/<scenario file stem>
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> seed;
+  int threads = 0;  // 0: OpenMP's default
+  bool resume = false;
+  bool force = false;            // overwrite an existing run directory
+  std::optional<bool> progress;  // default: when stderr is a terminal
+};
+
+// Runs to completion; throws InputError before any simulation work for bad input, RuntimeError
+// when the run cannot continue (the last checkpoint is kept).
+void run_scenario(const RunOptions& options);
+
+// The output directory run_scenario uses for these options.
+std::string output_directory(const RunOptions& options);
+
+}  // namespace sempp::io

@@ -1,0 +1,20 @@
+#pragma once
+// VTK XML PolyData frames (.vtp, raw binary appended data, UInt64 headers) and the ParaView
+// collection file (.pvd) that lists them with their times.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp::io {
+
+// One frame: every live element as a vertex with point data id, cell, type, kind (0 SCE,
+// 1 nucleus), phi, radius (nucleus radius, 0 for SCEs) and membrane (flag, 0/1); field data
+// TimeValue (s). Positions are wrapped into the periodic box.
+std::string vtp_frame(const Simulation& sim);
+
+// A .pvd collection of (time, file) entries.
+std::string pvd_collection(const std::vector<std::pair<double, std::string>>& frames);
+
+}  // namespace sempp::io

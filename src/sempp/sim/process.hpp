@@ -1,0 +1,48 @@
+#pragma once
+// Cell processes: small modules with one interface, registered by name. A stage lists the
+// processes that run during it; each process has its own table [processes.NAME] in the scenario,
+// declared by its keys here, so adding a process is one module plus one registry line.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "sempp/sim/scenario.hpp"
+#include "sempp/sim/schema.hpp"
+
+namespace sempp {
+
+class Simulation;
+
+class Process {
+ public:
+  virtual ~Process() = default;
+  // At the start of a stage that lists the process (not when a run resumes mid-stage).
+  virtual void begin_stage(Simulation&) {}
+  // Before every step of such a stage.
+  virtual void step(Simulation& sim) = 0;
+  // Complete state, for exact checkpoints.
+  virtual std::string save() const { return {}; }
+  virtual void load(std::string_view) {}
+  // Extra columns for observables.csv (name, value); the names must not change during a run.
+  virtual void observe(const Simulation&, std::vector<std::pair<std::string, double>>&) const {}
+};
+
+struct ProcessInfo {
+  std::string name;
+  std::string doc;
+  std::vector<KeySpec> keys;  // paths relative to [processes.NAME]
+  std::unique_ptr<Process> (*make)(const ProcessConfig& config, Simulation& sim);
+};
+
+// Every process sempp knows, in a fixed order.
+const std::vector<ProcessInfo>& process_registry();
+const ProcessInfo* find_process(const std::string& name);
+
+// Typed access to a validated ProcessConfig (the schema guarantees kinds and defaults).
+double config_number(const ProcessConfig& c, const std::string& key, double fallback);
+std::int64_t config_integer(const ProcessConfig& c, const std::string& key, std::int64_t fallback);
+bool config_has(const ProcessConfig& c, const std::string& key);
+
+}  // namespace sempp

@@ -1,0 +1,133 @@
+#include "sempp/sim/processes/growth.hpp"
+
+#include <cstring>
+
+#include "sempp/core/error.hpp"
+#include "sempp/integrate/rng.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp {
+
+namespace {
+
+class Growth final : public Process {
+ public:
+  Growth(const ProcessConfig& config, Simulation& sim) {
+    const Scenario& sc = sim.scenario();
+    // T: the configured duration, else that of the first stage running growth.
+    double T = config_number(config, "duration", 0.0);
+    if (T <= 0.0)
+      for (const StageDef& st : sc.stages)
+        if (std::find(st.processes.begin(), st.processes.end(), "growth") != st.processes.end()) {
+          T = st.duration;
+          break;
+        }
+    for (CellId c : sim.grow_cells()) {
+      const int type = sim.engine().cells[c].type;
+      const auto target = static_cast<std::uint32_t>(config_integer(config, "target", sc.types[type].elements));
+      cells_[c] = Cell{target, 0};
+    }
+    const int n_max = [&] {
+      std::uint32_t m = 1;
+      for (const auto& [id, cell] : cells_) m = std::max(m, cell.target);
+      return static_cast<int>(m);
+    }();
+    interval_ = T / n_max;
+    ramp_ = config_number(config, "ramp", interval_);
+    require(interval_ > 0.0, "processes.growth.duration", "> 0 s (or a stage running growth)", T);
+  }
+
+  void begin_stage(Simulation& sim) override {
+    if (!started_) start_ = sim.engine().time(), started_ = true;
+  }
+
+  void step(Simulation& sim) override {
+    Engine& e = sim.engine();
+    const double t = e.time();
+    // Event k of a cell happens at start + k T/N (k = 1 .. target - 1).
+    std::vector<CellId> due;
+    for (auto& [id, cell] : cells_)
+      if (e.cells[id].elements < cell.target && t >= start_ + (cell.events + 1) * interval_ - 1e-12 * interval_)
+        due.push_back(id);
+    if (due.empty()) return;
+    std::map<CellId, std::vector<Slot>> members;
+    for (CellId c : due) members[c];
+    for (Slot i = 0; i < e.elements.slots(); ++i)
+      if (e.elements.alive(i) && e.elements.kind[i] == ElementKind::Sce)
+        if (auto it = members.find(e.elements.cell[i]); it != members.end()) it->second.push_back(i);
+    for (CellId c : due) {
+      const auto& slots = members[c];
+      ++cells_[c].events;
+      if (slots.empty()) continue;
+      const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Growth, e.step_index(), c});
+      const auto k = std::min(slots.size() - 1, static_cast<std::size_t>(u[0] * static_cast<double>(slots.size())));
+      e.insert_copy(slots[k], ramp_);
+    }
+  }
+
+  std::string save() const override {
+    std::string out;
+    auto put = [&](const auto& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    put(start_), put(started_);
+    put(static_cast<std::uint64_t>(cells_.size()));
+    for (const auto& [id, cell] : cells_) put(id), put(cell.target), put(cell.events);
+    return out;
+  }
+
+  void load(std::string_view in) override {
+    std::size_t at = 0;
+    auto get = [&](auto& v) {
+      if (at + sizeof v > in.size()) throw RuntimeError("checkpoint: truncated growth state");
+      std::memcpy(&v, in.data() + at, sizeof v);
+      at += sizeof v;
+    };
+    get(start_), get(started_);
+    std::uint64_t n = 0;
+    get(n);
+    cells_.clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      CellId id = 0;
+      Cell cell{};
+      get(id), get(cell.target), get(cell.events);
+      cells_[id] = cell;
+    }
+  }
+
+  void observe(const Simulation&, std::vector<std::pair<std::string, double>>& cols) const override {
+    std::size_t growing = 0;
+    for (const auto& [id, cell] : cells_) growing += cell.events + 1 < cell.target ? 1 : 0;
+    cols.emplace_back("growing_cells", static_cast<double>(growing));
+  }
+
+ private:
+  struct Cell {
+    std::uint32_t target;
+    std::uint32_t events;
+  };
+  std::map<CellId, Cell> cells_;
+  double interval_ = 0.0, ramp_ = 0.0, start_ = 0.0;
+  bool started_ = false;
+};
+
+}  // namespace
+
+ProcessInfo growth_process_info() {
+  ProcessInfo info;
+  info.name = "growth";
+  info.doc = "Grows each cell created with shape = \"grow\" from one element: every T/N a random element of the "
+             "cell is duplicated at its position, phi ramped 0 -> 1 over T_p, until N elements.";
+  KeySpec duration = key_spec("duration", ValueKind::Number, "s",
+                              "T, time to reach N elements (default: the duration of the first stage running growth)");
+  duration.min = 0.0, duration.min_exclusive = true;
+  KeySpec ramp = key_spec("ramp", ValueKind::Number, "s", "T_p, phi ramp of a new element (default: T/N)");
+  ramp.min = 0.0;
+  KeySpec target = key_spec("target", ValueKind::Integer, "", "N, elements to grow to (default: the cell type's elements)");
+  target.min = 1.0;
+  info.keys = {duration, ramp, target};
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Growth>(c, sim);
+  };
+  return info;
+}
+
+}  // namespace sempp

@@ -1,0 +1,351 @@
+#include "sempp/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "sempp/core/bytes.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/sim/initial_state.hpp"
+
+namespace sempp {
+
+int Scenario::type_index(const std::string& name) const {
+  for (std::size_t t = 0; t < types.size(); ++t)
+    if (types[t].name == name) return static_cast<int>(t);
+  return -1;
+}
+
+namespace {
+
+Noise noise_of(const NoiseDef& d) {
+  if (d.diffusion) return {*d.diffusion > 0 ? Noise::Mode::Diffusion : Noise::Mode::Off, 0.0, *d.diffusion};
+  const double T = d.temperature.value_or(0.0);
+  return {T > 0 ? Noise::Mode::Temperature : Noise::Mode::Off, T, 0.0};
+}
+
+Wall wall_of(const WallDef& w, const Scenario& s, const std::vector<potentials::ScaledParams>& scaled) {
+  const int t = std::max(0, s.type_index(w.type));
+  Wall out;
+  out.name = w.name;
+  out.axis = w.axis;
+  out.position = w.position;
+  out.side = w.side;
+  out.law = {w.form, w.epsilon * scaled[t].u0, w.sigma * scaled[t].r_eq, w.cutoff * scaled[t].r_eq};
+  return out;
+}
+
+}  // namespace
+
+EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledParams>& scaled) {
+  EngineConfig c;
+  c.box = s.system.box;
+  c.box.dim = s.system.dimension;
+  scaled.clear();
+  std::vector<TypeLaws> laws;
+  double min_req = std::numeric_limits<double>::infinity();
+  for (const CellTypeDef& t : s.types) {
+    const auto p = potentials::scale_parameters(
+        {s.system.dimension, t.radius, t.elements, t.stiffness, t.viscosity, t.rho, t.lambda});
+    scaled.push_back(p);
+    TypeLaws l;
+    l.intra = {p.u0, p.r_eq, t.rho, t.alpha, t.cutoff};
+    l.inter = {t.inter_strength * p.u0, p.r_eq, t.rho, t.inter_alpha, t.cutoff};
+    l.nucleus_r_min = t.nucleus_r_min;
+    laws.push_back(l);
+    c.sce_drag.push_back(p.eta);
+    min_req = std::min(min_req, p.r_eq);
+  }
+  std::map<std::pair<int, int>, potentials::MorseParams> hetero;
+  for (const HeterotypicDef& h : s.heterotypic) {
+    const int a = s.type_index(h.type_a), b = s.type_index(h.type_b);
+    const CellTypeDef &ta = s.types[a], &tb = s.types[b];
+    hetero[{std::min(a, b), std::max(a, b)}] = {
+        h.strength * std::sqrt(scaled[a].u0 * scaled[b].u0), 0.5 * (scaled[a].r_eq + scaled[b].r_eq),
+        0.5 * (ta.rho + tb.rho), h.alpha.value_or(0.5 * (ta.inter_alpha + tb.inter_alpha)),
+        0.5 * (ta.cutoff + tb.cutoff)};
+  }
+  c.pairs = PairTable(laws, hetero);
+  for (const WallDef& w : s.walls) c.walls.push_back(wall_of(w, s, scaled));
+  c.noise = noise_of(s.system.noise);
+  c.dt = s.stages.empty() ? 1e-3 : s.stages.front().dt;
+  c.skin = s.system.skin * min_req;
+  c.seed = s.system.seed;
+  return c;
+}
+
+Simulation::Simulation(Scenario scenario, std::string_view initial_state) : scenario_(std::move(scenario)) {
+  if (scenario_.stages.empty()) throw InputError("a scenario needs at least one stage");
+  engine_ = std::make_unique<Engine>(engine_config(scenario_, scaled_));
+  build_initial_state(initial_state);
+  for (const StageDef& st : scenario_.stages)
+    for (const std::string& name : st.processes)
+      if (std::find(process_names_.begin(), process_names_.end(), name) == process_names_.end())
+        process_names_.push_back(name);
+  std::sort(process_names_.begin(), process_names_.end(), [](const std::string& a, const std::string& b) {
+    const auto& r = process_registry();
+    auto pos = [&](const std::string& n) {
+      return std::find_if(r.begin(), r.end(), [&](const ProcessInfo& p) { return p.name == n; }) - r.begin();
+    };
+    return pos(a) < pos(b);
+  });
+  for (const std::string& name : process_names_) {
+    const ProcessInfo* info = find_process(name);
+    if (!info) throw InputError("unknown process \"" + name + "\"");
+    const auto it = scenario_.processes.find(name);
+    processes_.push_back(info->make(it == scenario_.processes.end() ? ProcessConfig{} : it->second, *this));
+  }
+}
+
+void Simulation::build_initial_state(std::string_view initial_state) {
+  Engine& e = *engine_;
+  if (!initial_state.empty()) read_state(initial_state, true);
+  const int dim = scenario_.system.dimension;
+  auto add_cell = [&](int type, const Vec3& centre, CellShape shape, std::optional<int> elements, double spacing,
+                      double jitter_amp) {
+    const auto& p = scaled_[type];
+    const CellId id = e.add_cell(static_cast<std::uint16_t>(type));
+    std::vector<Vec3> pts;
+    if (shape == CellShape::Ball) {
+      pts = close_packed_ball(dim, elements.value_or(scenario_.types[type].elements), spacing * p.r_eq);
+      jitter(pts, dim, jitter_amp * p.r_eq, scenario_.system.seed, id);
+    } else {
+      pts = {Vec3{}};
+    }
+    for (const Vec3& x : pts) {
+      ElementInit init;
+      init.position = centre + x;
+      init.cell = id;
+      init.drag = p.eta;
+      e.add_element(init);
+    }
+    if (shape == CellShape::Grow) grow_cells_.push_back(id);
+  };
+  for (const CellDef& c : scenario_.cells)
+    add_cell(scenario_.type_index(c.type), c.center, c.shape, c.elements, c.spacing, c.jitter);
+  for (const LatticeDef& l : scenario_.lattices) {
+    std::vector<Vec3> sites;
+    const bool hex = l.kind == "hexagonal", fcc = l.kind == "fcc";
+    for (int i = 0; i < l.count[0]; ++i)
+      for (int j = 0; j < l.count[1]; ++j)
+        for (int k = 0; k < (dim == 3 ? l.count[2] : 1); ++k) {
+          Vec3 x;
+          if (hex) x = {l.spacing * (i + 0.5 * (j % 2)), l.spacing * std::sqrt(3.0) / 2.0 * j, 0.0};
+          else if (fcc) x = {l.spacing * (i + 0.5 * ((j + k) % 2)), l.spacing * std::sqrt(3.0) / 2.0 * j,
+                             l.spacing * std::sqrt(2.0 / 3.0) * k};  // close-packed (ABAB) layers
+          else x = {l.spacing * i, l.spacing * j, l.spacing * k};
+          sites.push_back(l.origin + x);
+        }
+    const int type = scenario_.type_index(l.type);
+    jitter(sites, dim, l.jitter, scenario_.system.seed, 0x1a771ceULL + e.cells.size());
+    for (const Vec3& site : sites) add_cell(type, site, l.shape, l.elements, l.element_spacing, l.element_jitter);
+  }
+}
+
+std::uint64_t Simulation::stage_steps(std::size_t k) const {
+  const StageDef& st = scenario_.stages[k];
+  return static_cast<std::uint64_t>(std::llround(st.duration / st.dt));
+}
+
+bool Simulation::due(double interval, std::uint64_t step) const {
+  if (interval <= 0.0) return false;
+  const double dt = scenario_.stages[stage_].dt;
+  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+  return step % every == 0;
+}
+
+void Simulation::apply_stage_settings() {
+  const StageDef& st = scenario_.stages[stage_];
+  Engine& e = *engine_;
+  e.set_dt(st.dt);
+  std::vector<Wall> walls;
+  for (const WallDef& w : scenario_.walls)
+    if (!st.walls || std::find(st.walls->begin(), st.walls->end(), w.name) != st.walls->end())
+      walls.push_back(wall_of(w, scenario_, scaled_));
+  e.walls() = walls;
+  const bool overridden = st.noise.temperature || st.noise.diffusion;
+  e.noise() = noise_of(overridden ? st.noise : scenario_.system.noise);
+}
+
+void Simulation::run(RunObserver& observer) {
+  while (!finished()) {
+    const StageDef& st = scenario_.stages[stage_];
+    std::vector<Process*> active;
+    for (std::size_t k = 0; k < process_names_.size(); ++k)
+      if (std::find(st.processes.begin(), st.processes.end(), process_names_[k]) != st.processes.end())
+        active.push_back(processes_[k].get());
+    apply_stage_settings();
+    if (stage_step_ == 0 && !resumed_) {
+      for (Process* p : active) p->begin_stage(*this);
+    }
+    observer.stage_begin(*this);
+    const std::uint64_t n = stage_steps(stage_);
+    const OutputDef& out = scenario_.output;
+    for (;;) {
+      const std::uint64_t s = stage_step_;
+      // The first step of a later stage is the state the previous stage ended with: no repeat.
+      if (!resumed_ && (s > 0 || stage_ == 0)) {
+        const bool edge = s == 0 || s == n;
+        if (out.frames && (edge || due(st.frame_interval.value_or(out.frame_interval), s))) {
+          observer.frame(*this);
+          ++frames_;
+        }
+        if (edge || due(st.observable_interval.value_or(out.observable_interval), s)) observer.observables(*this);
+        if (s > 0 && (s == n || due(st.checkpoint_interval.value_or(out.checkpoint_interval), s))) {
+          engine_->rebuild_now();
+          observer.checkpoint(*this);
+        }
+      }
+      resumed_ = false;
+      if (s == n) break;
+      for (Process* p : active) p->step(*this);
+      engine_->step();
+      ++stage_step_;
+      observer.progress(*this);
+    }
+    observer.stage_end(*this);
+    ++stage_;
+    stage_step_ = 0;
+  }
+}
+
+Observation Simulation::observe() const {
+  const Engine& e = *engine_;
+  const ElementStore& s = e.elements;
+  const Box& box = e.config().box;
+  const std::size_t ncells = e.cells.size();
+  std::vector<Vec3> ref(ncells), sum(ncells);
+  std::vector<double> sum2(ncells, 0.0);
+  std::vector<std::uint32_t> count(ncells, 0);
+  for (Slot i = 0; i < s.slots(); ++i) {
+    if (!s.alive(i)) continue;
+    const CellId c = s.cell[i];
+    if (count[c] == 0) ref[c] = s.position[i];
+    const Vec3 d = box.minimum_image(s.position[i] - ref[c]);  // unwrapped about the first element
+    sum[c] += d;
+    sum2[c] += norm2(d);
+    ++count[c];
+  }
+  Observation o;
+  double rg_sum = 0.0;
+  std::size_t rg_cells = 0, alive = 0;
+  for (CellId c = 0; c < ncells; ++c) {
+    if (!e.cells[c].alive || count[c] == 0) continue;
+    ++alive;
+    const double n = count[c];
+    const Vec3 mean = (1.0 / n) * sum[c];
+    const double rg = std::sqrt(std::max(0.0, sum2[c] / n - norm2(mean)));
+    o.cells.push_back({c, e.cells[c].type, count[c], box.wrap(ref[c] + mean), rg});
+    if (count[c] >= 2) rg_sum += rg, ++rg_cells;
+  }
+  o.system = {{"time", e.time()},
+              {"stage", static_cast<double>(stage_)},
+              {"cells", static_cast<double>(alive)},
+              {"elements", static_cast<double>(s.live())},
+              {"mean_rg", rg_cells ? rg_sum / static_cast<double>(rg_cells) : 0.0}};
+  for (const auto& p : processes_) p->observe(*this, o.system);
+  return o;
+}
+
+// ---- state ----
+
+namespace {
+constexpr char kStateMagic[8] = {'S', 'E', 'M', 'P', 'P', 'S', 'T', '1'};
+constexpr std::uint32_t kStateVersion = 1;
+}  // namespace
+
+std::string Simulation::save_state() const {
+  ByteWriter w;
+  for (char c : kStateMagic) w.put(c);
+  w.put(kStateVersion);
+  w.put(static_cast<std::uint64_t>(scenario_.types.size()));
+  for (const CellTypeDef& t : scenario_.types) w.put_string(t.name);
+  const Engine& e = *engine_;
+  w.put(e.step_index()), w.put(e.step_origin()), w.put(e.time_origin()), w.put(e.dt());
+  w.put(static_cast<std::uint64_t>(stage_)), w.put(stage_step_), w.put(frames_);
+  const ElementStore& s = engine_->elements;
+  w.put(s.next_id());
+  s.for_each_column([&](auto& column) { w.put_vector(column); });
+  w.put(static_cast<std::uint64_t>(e.cells.size()));
+  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements);
+  w.put_vector(grow_cells_);
+  w.put(static_cast<std::uint64_t>(processes_.size()));
+  for (std::size_t k = 0; k < processes_.size(); ++k) {
+    w.put_string(process_names_[k]);
+    w.put_string(processes_[k]->save());
+  }
+  return std::move(w.bytes());
+}
+
+void Simulation::load_state(std::string_view bytes) { read_state(bytes, false); }
+
+void Simulation::read_state(std::string_view bytes, bool elements_only) {
+  ByteReader r(bytes, "simulation state");
+  for (char c : kStateMagic)
+    if (r.get<char>() != c) throw RuntimeError("not a sempp simulation state");
+  if (const auto v = r.get<std::uint32_t>(); v != kStateVersion)
+    throw RuntimeError("simulation state version " + std::to_string(v) + " is not supported (expected " +
+                       std::to_string(kStateVersion) + ")");
+  // Cell types by name: a state may start a scenario whose types are a superset.
+  std::vector<std::uint16_t> type_map;
+  const auto ntypes = r.get<std::uint64_t>();
+  for (std::uint64_t t = 0; t < ntypes; ++t) {
+    const std::string name = r.get_string();
+    const int mine = scenario_.type_index(name);
+    if (mine < 0) throw InputError("the saved state has cell type \"" + name + "\", which this scenario does not define");
+    if (!elements_only && mine != static_cast<int>(t))
+      throw InputError("the saved state's cell types differ from this scenario's");
+    type_map.push_back(static_cast<std::uint16_t>(mine));
+  }
+  const auto step = r.get<std::uint64_t>(), step_origin = r.get<std::uint64_t>();
+  const auto time_origin = r.get<double>(), dt = r.get<double>();
+  const auto stage = r.get<std::uint64_t>(), stage_step = r.get<std::uint64_t>(), frames = r.get<std::uint64_t>();
+  ElementStore& s = engine_->elements;
+  const auto next_id = r.get<ElementId>();
+  s.for_each_column([&](auto& column) { r.get_vector(column); });
+  const std::size_t n = s.slots();
+  s.for_each_column([&](const auto& column) {
+    if (column.size() != n) throw RuntimeError("simulation state: inconsistent element columns");
+  });
+  s.restore_counters(next_id);
+  engine_->cells.rows.resize(r.get<std::uint64_t>());
+  for (Cell& c : engine_->cells.rows) {
+    c.type = type_map.at(r.get<std::uint16_t>());
+    c.alive = r.get<bool>();
+    c.elements = r.get<std::uint32_t>();
+  }
+  for (std::size_t i = 0; i < n; ++i) s.type[i] = type_map.at(s.type[i]);
+  std::vector<CellId> grow;
+  r.get_vector(grow);
+  const auto nproc = r.get<std::uint64_t>();
+  std::vector<std::pair<std::string, std::string>> blobs;
+  for (std::uint64_t k = 0; k < nproc; ++k) {
+    std::string name = r.get_string();
+    blobs.emplace_back(std::move(name), r.get_string());
+  }
+  if (!r.done()) throw RuntimeError("simulation state: trailing data");
+  engine_->request_rebuild();
+  if (elements_only) {  // a fresh run from these elements: clock, stages and processes start anew
+    for (Slot i = 0; i < n; ++i) {  // ramps refer to the old clock: complete them
+      if (s.phi_state[i] == PhiState::Steady) continue;
+      const bool removal = s.phi_state[i] == PhiState::Depolymerizing && s.ramp_to[i] == 0.0;
+      s.phi[i] = s.ramp_to[i];
+      s.phi_state[i] = PhiState::Steady;
+      if (removal) engine_->remove_now(i);
+    }
+    return;
+  }
+  grow_cells_ = grow;
+  for (const auto& [name, blob] : blobs) {
+    const auto it = std::find(process_names_.begin(), process_names_.end(), name);
+    if (it == process_names_.end())
+      throw InputError("the saved state holds process \"" + name + "\", which this scenario does not run");
+    processes_[static_cast<std::size_t>(it - process_names_.begin())]->load(blob);
+  }
+  stage_ = stage, stage_step_ = stage_step, frames_ = frames;
+  engine_->restore_clock(step, step_origin, time_origin, dt);
+  resumed_ = true;
+}
+
+}  // namespace sempp

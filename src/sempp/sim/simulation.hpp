@@ -1,0 +1,97 @@
+#pragma once
+// Execution of a scenario: builds the engine and the initial state, then runs the stages in
+// order. Output, checkpoints and progress are left to a RunObserver (io/), so nothing here
+// touches files.
+//
+// At a step of a stage, in order: frame and observables if due, checkpoint if due, processes,
+// engine step. Frames and observables are due at the first and last step of a stage and every
+// interval; checkpoints every interval and at the end of each stage. Before a checkpoint the
+// neighbour lists are rebuilt, so a run resumed from it repeats the uninterrupted run exactly.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sempp/potentials/scaling.hpp"
+#include "sempp/sim/engine.hpp"
+#include "sempp/sim/process.hpp"
+#include "sempp/sim/scenario.hpp"
+
+namespace sempp {
+
+class Simulation;
+
+struct RunObserver {
+  virtual ~RunObserver() = default;
+  virtual void stage_begin(const Simulation&) {}
+  virtual void stage_end(const Simulation&) {}
+  virtual void frame(const Simulation&) {}
+  virtual void observables(const Simulation&) {}
+  virtual void checkpoint(const Simulation&) {}
+  virtual void progress(const Simulation&) {}  // every step; cheap
+};
+
+// Whole-system and per-cell observables (built-in columns first, then the processes').
+struct Observation {
+  std::vector<std::pair<std::string, double>> system;  // time, stage, cells, elements, mean_rg, ...
+  struct CellRow {
+    CellId cell;
+    int type;
+    std::uint32_t elements;
+    Vec3 centroid;
+    double rg;
+  };
+  std::vector<CellRow> cells;
+};
+
+class Simulation {
+ public:
+  // initial_state: a saved state (Simulation::save_state) whose elements and cells start the run,
+  // before the scenario's own cells are added (the scenario's [initial] checkpoint).
+  explicit Simulation(Scenario scenario, std::string_view initial_state = {});
+
+  const Scenario& scenario() const { return scenario_; }
+  Engine& engine() { return *engine_; }
+  const Engine& engine() const { return *engine_; }
+  const std::vector<potentials::ScaledParams>& scaled() const { return scaled_; }
+  const std::vector<CellId>& grow_cells() const { return grow_cells_; }
+
+  std::size_t stage() const { return stage_; }
+  std::uint64_t stage_step() const { return stage_step_; }
+  std::uint64_t stage_steps(std::size_t k) const;
+  bool finished() const { return stage_ >= scenario_.stages.size(); }
+  std::uint64_t frames_written() const { return frames_; }
+
+  // Runs to the end of the protocol (or from where a loaded state stopped).
+  void run(RunObserver& observer);
+
+  Observation observe() const;
+
+  // Complete state (engine, clock, stage position, processes) as bytes; load_state restores it.
+  std::string save_state() const;
+  void load_state(std::string_view bytes);
+
+ private:
+  void build_engine();
+  void build_initial_state(std::string_view initial_state);
+  void read_state(std::string_view bytes, bool elements_only);
+  void apply_stage_settings();
+  bool due(double interval, std::uint64_t step) const;
+
+  Scenario scenario_;
+  std::vector<potentials::ScaledParams> scaled_;
+  std::unique_ptr<Engine> engine_;
+  std::vector<std::unique_ptr<Process>> processes_;  // by registry order, one per configured name
+  std::vector<std::string> process_names_;
+  std::vector<CellId> grow_cells_;
+  std::size_t stage_ = 0;
+  std::uint64_t stage_step_ = 0;
+  std::uint64_t frames_ = 0;
+  bool resumed_ = false;
+};
+
+// Engine parameters a scenario implies (for `sempp check` and tests).
+EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledParams>& scaled);
+
+}  // namespace sempp

@@ -1,0 +1,358 @@
+#!/usr/bin/env python3
+"""`sempp run`, `sempp check` and scenario files end to end (issue: Scenario files).
+
+usage: test_run.py SEMPP_BINARY SOURCE_DIR
+"""
+import json
+import os
+import pty
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+import unittest
+
+SEMPP = None
+SOURCE = None
+
+QUICK = None  # scenarios/quickstart.toml
+SHORT = ["--set", "stages.grow.duration=2", "--set", "stages.adhere.duration=1",
+         "--set", "output.checkpoint_interval=0.5", "--set", "output.frame_interval=0.5"]
+
+
+def sempp(*args, check=True, **kw):
+    p = subprocess.run([SEMPP, *args], text=True, capture_output=True, **kw)
+    if check and p.returncode != 0:
+        raise AssertionError(f"sempp {' '.join(args)} failed ({p.returncode}):\n{p.stderr}")
+    return p
+
+
+def slurp(path, mode="rb"):
+    with open(path, mode) as fh:
+        return fh.read()
+
+
+def read_csv(path):
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    header = lines[0].split(",")
+    return header, [dict(zip(header, map(float, line.split(",")))) for line in lines[1:]]
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="sempp-test-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def out(self, name="run"):
+        return os.path.join(self.tmp, name)
+
+    def write(self, name, text):
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as fh:
+            fh.write(text)
+        return path
+
+
+class Outputs(Base):
+    def test_quickstart_writes_manifest_frames_tables_checkpoint(self):
+        d = self.out()
+        p = sempp("run", QUICK, "--out", d, *SHORT)
+        self.assertEqual(p.stderr, "", "no progress output when stderr is not a terminal")
+        m = json.loads(slurp(os.path.join(d, "manifest.json"), "r"))
+        for key in ("sempp_version", "scenario", "seed", "threads", "started", "finished", "stages", "wall_seconds"):
+            self.assertIn(key, m)
+        self.assertEqual(m["status"], "finished")
+        self.assertEqual([s["name"] for s in m["stages"]], ["grow", "adhere"])
+        self.assertEqual([s["steps"] for s in m["stages"]], [2000, 1000])
+        self.assertTrue(all(s["steps_per_second"] > 0 for s in m["stages"]))
+        header, rows = read_csv(os.path.join(d, "observables.csv"))
+        self.assertEqual(header[:5], ["time", "stage", "cells", "elements", "mean_rg"])
+        self.assertAlmostEqual(rows[-1]["time"], 3.0)
+        self.assertEqual(rows[0]["elements"], 2)
+        # Growth over the (shortened) grow stage, T = 2 s: one element per cell every T/N = 2/150 s;
+        # before t = 0.5 s, 37 events (the 38th is due at 0.5067 s).
+        half = [r for r in rows if abs(r["time"] - 0.5) < 1e-9][0]
+        self.assertEqual(half["elements"], 2 * 38)
+        self.assertEqual(rows[-1]["elements"], 2 * 150)
+        cheader, crows = read_csv(os.path.join(d, "cells.csv"))
+        self.assertEqual(cheader, ["time", "cell", "type", "elements", "x", "y", "rg"])
+        self.assertEqual(len(crows), 2 * len(rows))
+        frames = sorted(f for f in os.listdir(os.path.join(d, "frames")) if f.endswith(".vtp"))
+        self.assertEqual(len(frames), 7)  # t = 0, 0.5, ..., 3
+        self.assertTrue(os.path.exists(os.path.join(d, "checkpoint", "state.ckpt")))
+
+    def test_frames_parse_with_vtk_and_hold_every_element(self):
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+        d = self.out()
+        sempp("run", QUICK, "--out", d, *SHORT)
+        _, rows = read_csv(os.path.join(d, "observables.csv"))
+        elements_at = {round(r["time"], 9): int(r["elements"]) for r in rows}
+        reader = vtk.vtkXMLPolyDataReader()
+        pvd = slurp(os.path.join(d, "frames", "trajectory.pvd"), "r")
+        entries = [line for line in pvd.splitlines() if "<DataSet" in line]
+        self.assertEqual(len(entries), 7)
+        for line in entries:
+            t = float(line.split('timestep="')[1].split('"')[0])
+            f = line.split('file="')[1].split('"')[0]
+            reader.SetFileName(os.path.join(d, "frames", f))
+            reader.Update()
+            pd = reader.GetOutput()
+            self.assertEqual(pd.GetNumberOfPoints(), elements_at[round(t, 9)], f)
+            self.assertEqual(pd.GetNumberOfVerts(), pd.GetNumberOfPoints())
+            self.assertAlmostEqual(pd.GetFieldData().GetArray("TimeValue").GetValue(0), t)
+            names = {pd.GetPointData().GetArrayName(k) for k in range(pd.GetPointData().GetNumberOfArrays())}
+            self.assertTrue({"id", "cell", "type", "kind", "phi", "membrane"} <= names, names)
+            ids = vtk_to_numpy(pd.GetPointData().GetArray("id"))
+            self.assertEqual(len(set(ids.tolist())), len(ids))
+
+    def test_resolved_scenario_round_trips_through_manifest(self):
+        a, b = self.out("a"), self.out("b")
+        sempp("run", QUICK, "--out", a, *SHORT, "--set", "system.seed=5")
+        resolved = os.path.join(a, "scenario.toml")
+        sempp("run", resolved, "--out", b)
+        ma = json.loads(slurp(os.path.join(a, "manifest.json"), "r"))
+        mb = json.loads(slurp(os.path.join(b, "manifest.json"), "r"))
+        self.assertEqual(ma["scenario"], mb["scenario"])
+        self.assertEqual(ma["scenario"]["system"]["seed"], 5)
+        self.assertEqual(ma["scenario"]["cell_types"]["cell"]["radius"], 10e-6)  # "10 um" in SI
+        with open(resolved, "rb") as fh:
+            self.assertEqual(tomllib.load(fh)["stages"][0]["duration"], 2.0)
+        # Same resolved scenario, same seed: the same run.
+        self.assertEqual(slurp(os.path.join(a, "observables.csv")), slurp(os.path.join(b, "observables.csv")))
+
+    def test_thread_count_does_not_change_the_run(self):
+        a, b = self.out("a"), self.out("b")
+        sempp("run", QUICK, "--out", a, *SHORT, "--threads", "1")
+        sempp("run", QUICK, "--out", b, *SHORT, "--threads", "2")
+        for f in ("observables.csv", "cells.csv", "checkpoint/state.ckpt"):
+            self.assertEqual(slurp(os.path.join(a, f)), slurp(os.path.join(b, f)), f)
+
+    def test_progress_line_on_a_terminal(self):
+        master, slave = pty.openpty()
+        p = subprocess.run([SEMPP, "run", QUICK, "--out", self.out(), *SHORT, "--set", "stages.adhere.duration=20"],
+                           stdout=subprocess.DEVNULL, stderr=slave)
+        os.close(slave)
+        text = b""
+        try:
+            while True:
+                chunk = os.read(master, 65536)
+                if not chunk:
+                    break
+                text += chunk
+        except OSError:
+            pass
+        os.close(master)
+        self.assertEqual(p.returncode, 0)
+        text = text.decode()
+        self.assertIn("[2/2 adhere]", text)
+        self.assertIn("steps/s", text)
+        self.assertIn("ETA", text)
+        self.assertIn("done:", text)
+
+    def test_existing_run_needs_force_or_resume(self):
+        d = self.out()
+        sempp("run", QUICK, "--out", d, *SHORT)
+        p = sempp("run", QUICK, "--out", d, *SHORT, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("already holds a run: use --resume", p.stderr)
+        sempp("run", QUICK, "--out", d, *SHORT, "--force")
+        p = sempp("run", QUICK, "--out", d, *SHORT, "--set", "system.seed=9", "--resume", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("cannot resume: the scenario", p.stderr)
+
+
+class Resume(Base):
+    LONG = SHORT + ["--set", "stages.adhere.duration=40", "--set", "output.checkpoint_interval=1"]
+
+    def test_resume_after_sigkill_is_bit_identical(self):
+        full, cut = self.out("full"), self.out("cut")
+        sempp("run", QUICK, "--out", full, *self.LONG, "--threads", "1")
+        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", cut, *self.LONG, "--threads", "2"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        ckpt = os.path.join(cut, "checkpoint", "state.ckpt")
+        deadline = time.time() + 60
+        while time.time() < deadline:  # wait until the run is in the adhere stage with checkpoints behind it
+            if os.path.exists(ckpt) and os.path.exists(os.path.join(cut, "observables.csv")):
+                rows = slurp(os.path.join(cut, "observables.csv"), "r").splitlines()
+                if len(rows) > 2 and float(rows[-1].split(",")[0]) > 6.0:
+                    break
+            time.sleep(0.01)
+        self.assertIsNone(proc.poll(), "the run finished before it could be killed")
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        m = json.loads(slurp(os.path.join(cut, "manifest.json"), "r"))
+        self.assertEqual(m["status"], "running")  # killed mid-run
+        sempp("run", QUICK, "--out", cut, *self.LONG, "--resume", "--threads", "2")
+        for f in ("observables.csv", "cells.csv", "checkpoint/state.ckpt", "frames/trajectory.pvd"):
+            self.assertEqual(slurp(os.path.join(full, f)), slurp(os.path.join(cut, f)), f)
+        last = sorted(f for f in os.listdir(os.path.join(full, "frames")) if f.endswith(".vtp"))[-1]
+        self.assertEqual(slurp(os.path.join(full, "frames", last)),
+                         slurp(os.path.join(cut, "frames", last)))
+        self.assertIn("resumed", json.loads(slurp(os.path.join(cut, "manifest.json"), "r")))
+
+    def test_full_disk_stops_cleanly_and_resume_completes(self):
+        full, cut = self.out("full"), self.out("cut")
+        dense = self.LONG + ["--set", "output.observable_interval=0.05"]
+        sempp("run", QUICK, "--out", full, *dense)
+        # A file-size limit makes writes fail as on a full disk: cells.csv crosses it mid-run, while
+        # frames (23 kB) and checkpoints (36 kB) stay below it.
+        limit = 60_000
+
+        def cap():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+        p = subprocess.run([SEMPP, "run", QUICK, "--out", cut, *dense], text=True, capture_output=True,
+                           preexec_fn=cap)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("cannot write", p.stderr)
+        self.assertIn("File too large", p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1)
+        m = json.loads(slurp(os.path.join(cut, "manifest.json"), "r"))
+        self.assertEqual(m["status"], "failed")
+        self.assertFalse(any(f.endswith(".tmp") for f in os.listdir(os.path.join(cut, "checkpoint"))))
+        sempp("run", QUICK, "--out", cut, *dense, "--resume")
+        for f in ("observables.csv", "cells.csv", "checkpoint/state.ckpt"):
+            self.assertEqual(slurp(os.path.join(full, f)), slurp(os.path.join(cut, f)), f)
+
+    def test_corrupted_checkpoint_is_rejected(self):
+        d = self.out()
+        sempp("run", QUICK, "--out", d, *SHORT)
+        ckpt = os.path.join(d, "checkpoint", "state.ckpt")
+        data = bytearray(slurp(ckpt))
+        data[len(data) // 2] ^= 0xFF
+        with open(ckpt, "wb") as fh:
+            fh.write(data)
+        p = sempp("run", QUICK, "--out", d, *SHORT, "--resume", check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("checksum mismatch", p.stderr)
+        with open(ckpt, "wb") as fh:
+            fh.write(data[:100])
+        p = sempp("run", QUICK, "--out", d, *SHORT, "--resume", check=False)
+        self.assertIn("not a usable checkpoint", p.stderr)
+
+    def test_initial_state_from_another_runs_checkpoint(self):
+        a = self.out("grown")
+        sempp("run", QUICK, "--out", a, *SHORT)
+        text = slurp(QUICK, "r").split("[[cells]]")[0]  # the same types, no cells of its own
+        text += ('[initial]\ncheckpoint = "grown/checkpoint/state.ckpt"\n'
+                 '[[stages]]\nname = "more"\nduration = 0.5\ndt = 1e-3\n')
+        f = self.write("continue.toml", text)
+        b = self.out("continued")
+        sempp("run", f, "--out", b)
+        _, rows = read_csv(os.path.join(b, "observables.csv"))
+        _, before = read_csv(os.path.join(a, "observables.csv"))
+        self.assertEqual(rows[0]["elements"], before[-1]["elements"])
+        self.assertEqual(rows[0]["time"], 0.0)
+
+
+class BadInput(Base):
+    BASE = ('[system]\ndimension = 2\n[cell_types.cell]\nelements = 20\n[[cells]]\ncenter = [0.0, 0.0]\n'
+            '[[stages]]\nname = "relax"\nduration = 0.01\ndt = 1e-3\n')
+
+    def expect_error(self, text, *needles, args=(), code=2):
+        f = self.write("case.toml", text)
+        p = sempp("check", f, *args, check=False)
+        self.assertEqual(p.returncode, code, p.stderr)
+        for n in needles:
+            self.assertIn(n, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        # `run` refuses the same input before any simulation work: no output directory appears.
+        out = self.out("never")
+        p = sempp("run", f, "--out", out, *args, check=False)
+        self.assertEqual(p.returncode, code)
+        self.assertFalse(os.path.exists(out))
+
+    def test_base_case_is_valid(self):
+        f = self.write("case.toml", self.BASE)
+        p = sempp("check", f)
+        self.assertIn("valid 2D scenario", p.stdout)
+        self.assertIn("r_eq =", p.stdout)
+        self.assertIn("stability bound", p.stdout)
+
+    def test_toml_syntax_error_has_line_and_column(self):
+        self.expect_error(self.BASE + "[stages\n", "case.toml:11:8:", "TOML syntax error")
+
+    def test_unknown_key_suggests_the_closest(self):
+        self.expect_error(self.BASE.replace("elements = 20", "elemnts = 20"), "case.toml:4:",
+                          "cell_types.cell.elemnts: unknown key", 'did you mean "elements"?')
+        self.expect_error(self.BASE + "[outptu]\nframes = true\n", "outptu: unknown key", 'did you mean "output"?')
+
+    def test_wrong_type(self):
+        self.expect_error(self.BASE.replace("elements = 20", 'elements = "many"'),
+                          "cell_types.cell.elements: expected an integer")
+        self.expect_error(self.BASE.replace("center = [0.0, 0.0]", "center = 0.0"),
+                          "cells[0].center: expected an array")
+
+    def test_out_of_range_names_the_allowed_range(self):
+        self.expect_error(self.BASE.replace("elements = 20", "elements = 0"),
+                          "case.toml:4:12: cell_types.cell.elements: must be >= 1 (got 0)")
+        self.expect_error(self.BASE.replace("dt = 1e-3", "dt = -1e-3"), "stages[0].dt: must be > 0 (got -0.001)")
+        self.expect_error(self.BASE.replace("[cell_types.cell]", "[cell_types.cell]\nalpha = 20"),
+                          "cell_types.cell.alpha: must be < 2 e^rho")
+        self.expect_error(self.BASE.replace("[cell_types.cell]", '[cell_types.cell]\nradius = "3 s"'),
+                          'cell_types.cell.radius: unit "s" does not fit this key; use m, mm, um')
+
+    def test_missing_required_key(self):
+        self.expect_error(self.BASE.replace("dt = 1e-3\n", ""), "stages[0].dt: missing required key")
+        self.expect_error(self.BASE.replace("dimension = 2\n", ""), "system.dimension: missing required key")
+        self.expect_error(self.BASE.split("[[stages]]")[0], "stages: at least one stage")
+
+    def test_cross_references(self):
+        self.expect_error(self.BASE.replace("center = [0.0, 0.0]", 'center = [0.0, 0.0]\ntype = "cel"'),
+                          'cells[0].type: no cell type "cel"; did you mean "cell"?')
+        self.expect_error(self.BASE.replace("center = [0.0, 0.0]", "center = [0.0, 0.0, 0.0]"),
+                          "cells[0].center: needs 2 values")
+        self.expect_error(self.BASE + '[walls.w]\naxis = "z"\nposition = 0.0\nside = "above"\n',
+                          "walls.w.axis: axis z does not exist in 2D")
+
+    def test_bad_overrides(self):
+        self.expect_error(self.BASE, "--set stages.grow.dt: no entry \"grow\" in stages (entries: relax)",
+                          args=("--set", "stages.grow.dt=1e-4"))
+        self.expect_error(self.BASE, "system.dimenson: unknown key", args=("--set", "system.dimenson=3"))
+        self.expect_error(self.BASE, "stages[0].dt: must be > 0", args=("--set", "stages.relax.dt=0"))
+
+    def test_unwritable_output_directory(self):
+        f = self.write("case.toml", self.BASE)
+        blocker = self.write("file", "not a directory")
+        p = sempp("run", f, "--out", os.path.join(blocker, "run"), check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("cannot create output directory", p.stderr)
+
+
+class Docs(unittest.TestCase):
+    def test_scenario_docs_match_the_schema(self):
+        text = slurp(os.path.join(SOURCE, "docs", "scenarios.md"), "r")
+        begin, end = "<!-- BEGIN GENERATED: sempp schema -->\n", "<!-- END GENERATED -->"
+        generated = text.split(begin)[1].split(end)[0]
+        self.assertEqual(generated, sempp("schema").stdout,
+                         "docs/scenarios.md is stale: run tools/update-scenario-docs")
+
+
+class EveryScenario(Base):
+    def test_every_scenario_file_runs_shortened(self):
+        folder = os.path.join(SOURCE, "scenarios")
+        files = sorted(f for f in os.listdir(folder) if f.endswith(".toml"))
+        self.assertIn("quickstart.toml", files)
+        for name in files:
+            with open(os.path.join(folder, name), "rb") as fh:
+                doc = tomllib.load(fh)
+            args = []
+            for i, st in enumerate(doc.get("stages", [])):
+                dt = float(st["dt"]) if not isinstance(st["dt"], str) else None
+                args += ["--set", f"stages.{i}.duration={20 * dt}" if dt else f"stages.{i}.duration=0.02"]
+            with self.subTest(scenario=name):
+                sempp("check", os.path.join(folder, name), *args)
+                sempp("run", os.path.join(folder, name), "--out", self.out(name), *args)
+
+
+if __name__ == "__main__":
+    SEMPP, SOURCE = sys.argv[1], sys.argv[2]
+    QUICK = os.path.join(SOURCE, "scenarios", "quickstart.toml")
+    unittest.main(argv=[sys.argv[0]], verbosity=2)
