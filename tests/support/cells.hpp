@@ -37,17 +37,9 @@ inline EngineConfig cell_config(const CellSpec& c, double dt = 1e-3) {
 // Adds a round cell of c.elements elements centred at `centre` (close-packed at 0.95 r_eq).
 inline CellId add_round_cell(Engine& e, const CellSpec& c, const Vec3& centre, std::uint64_t seed = 1) {
   const potentials::ScaledParams p = scaled(c);
-  const CellId id = e.add_cell(0);
   std::vector<Vec3> pts = close_packed_ball(c.dim, c.elements, 0.95 * p.r_eq);
-  jitter(pts, c.dim, 0.05 * p.r_eq, seed, id);
-  for (const Vec3& x : pts) {
-    ElementInit init;
-    init.position = centre + x;
-    init.cell = id;
-    init.drag = p.eta;
-    e.add_element(init);
-  }
-  return id;
+  jitter(pts, c.dim, 0.05 * p.r_eq, seed, e.cells.size());
+  return add_cell_at(e, 0, centre, pts, p.eta);
 }
 
 }  // namespace sempp::test_support

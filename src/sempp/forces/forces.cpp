@@ -17,31 +17,50 @@ Vec3 separation(const Box& box, const Vec3& a, const Vec3& b) {
   return box.minimum_image(d);
 }
 
-// Sum of SCE-SCE pair forces on element i from its short row (F_p1 / F_p2, Eqs. 12, 14).
-template <int D>
-Vec3 short_row_force(const ElementStore& s, const neighbors::VerletList& list, const PairTable& pt, const Box& box,
-                     Slot i) {
-  const Vec3 xi = s.position[i];
-  const CellId ci = s.cell[i];
-  const int ti = s.type[i];
-  const double phi_i = s.phi[i];
-  const bool depol_i = s.phi_state[i] == PhiState::Depolymerizing;
-  const Slot* row = list.row(i);
-  const std::uint32_t m = list.row_size(i);
-  Vec3 f{};
-  for (std::uint32_t k = 0; k < m; ++k) {
-    const Slot j = row[k];
-    const Vec3 d = separation<D>(box, xi, s.position[j]);
-    const potentials::MorseLaw& law = pt.law(ci == s.cell[j], ti, s.type[j]);
-    const bool depol = depol_i || s.phi_state[j] == PhiState::Depolymerizing;
-    f += potentials::sem_force_over_r(law, norm2(d), phi_i * s.phi[j], depol) * d;
+// The generic loop over the short lists: out[i] = own(i) + sum over i's row of pair(i, j, d, r^2)
+// with d = y_i - y_j, for every live SCE i (zero for other slots). Each element sums its own row
+// in list order, so the result does not depend on the thread count.
+template <int D, class T, class Pair, class Own>
+void sum_rows(const ElementStore& s, const neighbors::VerletList& list, const Box& box, std::vector<T>& out, Pair pair,
+              Own own) {
+  const std::size_t n = s.slots();
+  out.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
+      out[i] = T{};
+      continue;
+    }
+    T sum = own(i);
+    const Slot* row = list.row(i);
+    for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+      const Slot j = row[k];
+      const Vec3 d = separation<D>(box, s.position[i], s.position[j]);
+      sum += pair(i, j, d, norm2(d));
+    }
+    out[i] = sum;
   }
+}
+
+// The long (nucleus) pairs in list order: f(a, b, d, r^2), d = y_a - y_b.
+template <int D, class F>
+void for_each_long_pair(const ElementStore& s, const neighbors::VerletList& list, const Box& box, F f) {
+  for (const auto& [a, b] : list.long_pairs()) {
+    const Vec3 d = separation<D>(box, s.position[a], s.position[b]);
+    f(a, b, d, norm2(d));
+  }
+}
+
+Vec3 wall_force(const ForceField& ff, const Vec3& x) {
+  Vec3 f{};
+  for (const Wall& w : *ff.walls) f += w.force(x);
   return f;
 }
 
 template <int D, bool kOneType>
-void short_forces_simd(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
-                       const Box& box, std::vector<Vec3>& force, ForceWorkspace& work) {
+void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
+                       std::vector<Vec3>& force, ForceWorkspace& work) {
   const std::size_t n = s.slots();
   const LawArrays laws(*ff.pairs);
   work.signed_phi.resize(n);
@@ -56,47 +75,31 @@ void short_forces_simd(const ElementStore& s, const neighbors::VerletList& list,
   ShortKernelInput in{s.position.data(), phi, inv_phi2, &laws, {0, 0, 0}, {0, 0, 0}};
   for (int a = 0; a < D; ++a)
     if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
+  force.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
-      force[i] = Vec3{};
-      continue;
-    }
-    Vec3 f = short_row_force_simd<D, kOneType>(in, list, i);
-    for (const Wall& w : *ff.walls) f += w.force(s.position[i]);
-    force[i] = f;
-  }
-}
-
-template <int D>
-void short_forces_reference(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
-                            const Box& box, std::vector<Vec3>& force) {
-  const std::size_t n = s.slots();
-#pragma omp parallel for schedule(static)
-  for (std::size_t ii = 0; ii < n; ++ii) {
-    const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
-      force[i] = Vec3{};
-      continue;
-    }
-    Vec3 f = short_row_force<D>(s, list, *ff.pairs, box, i);
-    for (const Wall& w : *ff.walls) f += w.force(s.position[i]);
-    force[i] = f;
+    force[i] = s.alive(i) && s.kind[i] == ElementKind::Sce
+                   ? short_row_force_simd<D, kOneType>(in, list, i) + wall_force(ff, s.position[i])
+                   : Vec3{};
   }
 }
 
 template <int D>
 void compute_forces_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
                         const Box& box, std::vector<Vec3>& force, ForceWorkspace& work, ForceKernel kernel) {
-  force.resize(s.slots());  // every slot is written below
   const PairTable& pt = *ff.pairs;
   if (kernel == ForceKernel::Reference)
-    short_forces_reference<D>(s, list, ff, box, force);
+    sum_rows<D, Vec3>(
+        s, list, box, force,
+        [&](Slot i, Slot j, const Vec3& d, double r2) { return pair_force_over_r(resolve_pair(s, pt, i, j), r2) * d; },
+        [&](Slot i) { return wall_force(ff, s.position[i]); });
   else if (pt.types() == 1)
-    short_forces_simd<D, true>(s, list, ff, box, force, work);
+    short_forces_fast<D, true>(s, list, ff, box, force, work);
   else
-    short_forces_simd<D, false>(s, list, ff, box, force, work);
+    short_forces_fast<D, false>(s, list, ff, box, force, work);
+
+  // Long pairs: evaluated in parallel, added in list order.
   const auto& pairs = list.long_pairs();
   if (pairs.empty()) return;
   std::vector<Vec3>& pair_force = work.pair_force;
@@ -116,59 +119,46 @@ void compute_forces_dim(const ElementStore& s, const neighbors::VerletList& list
 template <int D>
 double potential_energy_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
                             const Box& box) {
-  const std::size_t n = s.slots();
   const PairTable& pt = *ff.pairs;
-  std::vector<double> per_element(n, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t ii = 0; ii < n; ++ii) {
-    const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
-    double e = 0.0;
-    const Slot* row = list.row(i);
-    for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
-      const Slot j = row[k];
-      if (j < i) continue;  // each pair once
-      const Vec3 d = separation<D>(box, s.position[i], s.position[j]);
-      e += pair_energy(resolve_pair(s, pt, i, j), norm2(d));
-    }
-    for (const Wall& w : *ff.walls) e += w.energy(s.position[i]);
-    per_element[ii] = e;
-  }
+  std::vector<double> per_element;
+  sum_rows<D, double>(
+      s, list, box, per_element,
+      [&](Slot i, Slot j, const Vec3&, double r2) { return j < i ? 0.0 : pair_energy(resolve_pair(s, pt, i, j), r2); },
+      [&](Slot i) {
+        double e = 0.0;
+        for (const Wall& w : *ff.walls) e += w.energy(s.position[i]);
+        return e;
+      });
   double total = 0.0;
   for (double e : per_element) total += e;
-  for (const auto& [a, b] : list.long_pairs())
-    total += pair_energy(resolve_pair(s, pt, a, b), norm2(separation<D>(box, s.position[a], s.position[b])));
+  for_each_long_pair<D>(s, list, box, [&](Slot a, Slot b, const Vec3&, double r2) {
+    total += pair_energy(resolve_pair(s, pt, a, b), r2);
+  });
   return total;
 }
 
 template <int D>
 double stable_time_step_dim(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff,
                             const Box& box) {
-  const std::size_t n = s.slots();
   const PairTable& pt = *ff.pairs;
-  std::vector<double> rate(n, 0.0);  // row sums of the Gershgorin bound (1/s)
-#pragma omp parallel for schedule(static)
-  for (std::size_t ii = 0; ii < n; ++ii) {
-    const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
-    double sum = 0.0;
-    const Slot* row = list.row(i);
-    for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
-      const Slot j = row[k];
-      const double kappa = pair_stiffness(resolve_pair(s, pt, i, j), norm2(separation<D>(box, s.position[i], s.position[j])));
-      sum += kappa * (1.0 / s.drag[i] + 1.0 / std::sqrt(s.drag[i] * s.drag[j]));
-    }
-    for (const Wall& w : *ff.walls) sum += w.stiffness(s.position[i]) / s.drag[i];
-    rate[ii] = sum;
-  }
-  for (const auto& [a, b] : list.long_pairs()) {
-    const double kappa = pair_stiffness(resolve_pair(s, pt, a, b), norm2(separation<D>(box, s.position[a], s.position[b])));
-    const double cross = 1.0 / std::sqrt(s.drag[a] * s.drag[b]);
-    rate[a] += kappa * (1.0 / s.drag[a] + cross);
-    rate[b] += kappa * (1.0 / s.drag[b] + cross);
-  }
+  // Row sums of the Gershgorin bound (1/s): kappa_ij (1/eta_i + 1/sqrt(eta_i eta_j)).
+  auto term = [&](Slot i, Slot j, double r2) {
+    return pair_stiffness(resolve_pair(s, pt, i, j), r2) * (1.0 / s.drag[i] + 1.0 / std::sqrt(s.drag[i] * s.drag[j]));
+  };
+  std::vector<double> rate;
+  sum_rows<D, double>(
+      s, list, box, rate, [&](Slot i, Slot j, const Vec3&, double r2) { return term(i, j, r2); },
+      [&](Slot i) {
+        double k = 0.0;
+        for (const Wall& w : *ff.walls) k += w.stiffness(s.position[i]) / s.drag[i];
+        return k;
+      });
+  for_each_long_pair<D>(s, list, box, [&](Slot a, Slot b, const Vec3&, double r2) {
+    rate[a] += term(a, b, r2);
+    rate[b] += term(b, a, r2);
+  });
   double worst = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < s.slots(); ++i)
     if ((s.flags[i] & (flag::kDead | flag::kFrozen)) == 0) worst = std::max(worst, rate[i]);
   return worst > 0.0 ? 2.0 / worst : std::numeric_limits<double>::infinity();
 }

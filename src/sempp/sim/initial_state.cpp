@@ -82,4 +82,16 @@ void jitter(std::vector<Vec3>& points, int dim, double amplitude, std::uint64_t 
   }
 }
 
+CellId add_cell_at(Engine& engine, std::uint16_t type, const Vec3& centre, const std::vector<Vec3>& points, double drag) {
+  const CellId id = engine.add_cell(type);
+  for (const Vec3& p : points) {
+    ElementInit init;
+    init.position = centre + p;
+    init.cell = id;
+    init.drag = drag;
+    engine.add_element(init);
+  }
+  return id;
+}
+
 }  // namespace sempp

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "sempp/core/vec.hpp"
+#include "sempp/sim/engine.hpp"
 
 namespace sempp {
 
@@ -18,5 +19,8 @@ std::vector<Vec3> close_packed_box(int dim, const Vec3& lo, const Vec3& hi, doub
 
 // Adds a uniform random displacement in [-amplitude, amplitude] per axis, keyed by (seed, key, index).
 void jitter(std::vector<Vec3>& points, int dim, double amplitude, std::uint64_t seed, std::uint64_t key);
+
+// Adds a cell of `type` with one SCE of drag `drag` at centre + p for every point p.
+CellId add_cell_at(Engine& engine, std::uint16_t type, const Vec3& centre, const std::vector<Vec3>& points, double drag);
 
 }  // namespace sempp

@@ -105,21 +105,12 @@ void Simulation::build_initial_state(std::string_view initial_state) {
   auto add_cell = [&](int type, const Vec3& centre, CellShape shape, std::optional<int> elements, double spacing,
                       double jitter_amp) {
     const auto& p = scaled_[type];
-    const CellId id = e.add_cell(static_cast<std::uint16_t>(type));
-    std::vector<Vec3> pts;
+    std::vector<Vec3> pts = {Vec3{}};
     if (shape == CellShape::Ball) {
       pts = close_packed_ball(dim, elements.value_or(scenario_.types[type].elements), spacing * p.r_eq);
-      jitter(pts, dim, jitter_amp * p.r_eq, scenario_.system.seed, id);
-    } else {
-      pts = {Vec3{}};
+      jitter(pts, dim, jitter_amp * p.r_eq, scenario_.system.seed, e.cells.size());  // keyed by the new cell's id
     }
-    for (const Vec3& x : pts) {
-      ElementInit init;
-      init.position = centre + x;
-      init.cell = id;
-      init.drag = p.eta;
-      e.add_element(init);
-    }
+    const CellId id = add_cell_at(e, static_cast<std::uint16_t>(type), centre, pts, p.eta);
     if (shape == CellShape::Grow) grow_cells_.push_back(id);
   };
   for (const CellDef& c : scenario_.cells)
