@@ -47,6 +47,7 @@ void expect_forces_match_oracle(const Engine& e) {
 struct Case {
   int dim;
   bool periodic;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.dim << "D " << (c.periodic ? "periodic" : "open"); }
 };
 
 class NeighborLists : public ::testing::TestWithParam<Case> {};

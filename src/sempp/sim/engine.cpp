@@ -34,6 +34,7 @@ Slot Engine::add_element(const ElementInit& init) {
 }
 
 Slot Engine::insert_copy(Slot parent, double ramp_duration) {
+  require(elements.alive(parent), "parent element", "a live element", parent);
   ElementInit e;
   e.position = elements.position[parent];
   e.cell = elements.cell[parent];
@@ -51,6 +52,7 @@ Slot Engine::insert_copy(Slot parent, double ramp_duration) {
 }
 
 void Engine::begin_removal(Slot s, double ramp_duration) {
+  require(elements.alive(s), "element to remove", "a live element", s);
   elements.start_ramp(s, PhiState::Depolymerizing, 0.0, time(), ramp_duration);
 }
 
