@@ -55,7 +55,8 @@ void add_check_command(CLI::App& app) {
                   << " m^2/s at T = " << format_double(*s.system.noise.temperature) << " K\n";
     }
     std::cout << "\nneighbour lists: skin = " << format_double(cfg.skin) << " m\n";
-    Simulation sim(s);
+    const auto simulation = io::make_simulation(loaded, *file);
+    Simulation& sim = *simulation;
     std::cout << "initial state: " << sim.engine().cells.size() << " cells, " << sim.engine().elements.live()
               << " elements\n";
     const double bound = sim.engine().stable_time_step();

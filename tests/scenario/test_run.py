@@ -169,6 +169,46 @@ class Outputs(Base):
         self.assertIn("cannot resume: the scenario", p.stderr)
 
 
+class StageSettings(Base):
+    TWO_BALLS = ('[system]\ndimension = 2\ntemperature = 0.0\n[cell_types.cell]\nelements = 40\n'
+                 '[[cells]]\ncenter = ["-25 um", "0 um"]\njitter = 0.2\n'
+                 '[[cells]]\ncenter = ["25 um", "0 um"]\njitter = 0.2\n'
+                 '[output]\nframe_interval = 0.0\n')
+
+    def frame_positions(self, d, k):
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+        r = vtk.vtkXMLPolyDataReader()
+        r.SetFileName(os.path.join(d, "frames", f"frame_{k:06d}.vtp"))
+        r.Update()
+        pd = r.GetOutput()
+        ids = vtk_to_numpy(pd.GetPointData().GetArray("id"))
+        x = vtk_to_numpy(pd.GetPoints().GetData())
+        return {int(i): tuple(p) for i, p in zip(ids, x)}
+
+    def test_freeze_constraint_holds_its_slab_during_its_stage(self):
+        f = self.write("c.toml", self.TWO_BALLS + '[constraints.left]\naxis = "x"\nmin = -1.0\nmax = 0.0\n'
+                       '[[stages]]\nname = "held"\nduration = 0.5\ndt = 1e-3\nconstraints = ["left"]\n'
+                       '[[stages]]\nname = "free"\nduration = 0.5\ndt = 1e-3\n')
+        d = self.out()
+        sempp("run", f, "--out", d)
+        start, held, free = (self.frame_positions(d, k) for k in (0, 1, 2))
+        left = [i for i, p in start.items() if p[0] <= 0.0]
+        right = [i for i, p in start.items() if p[0] > 0.0]
+        self.assertEqual(len(left), 40)
+        self.assertTrue(all(held[i] == start[i] for i in left), "frozen elements moved")
+        self.assertTrue(any(held[i] != start[i] for i in right), "free elements did not relax")
+        self.assertTrue(any(free[i] != held[i] for i in left), "the constraint outlived its stage")
+
+    def test_switching_pair_forces_off(self):
+        base = self.TWO_BALLS + '[[stages]]\nname = "s"\nduration = 0.2\ndt = 1e-3\n'
+        d_off, d_on = self.out("off"), self.out("on")
+        sempp("run", self.write("off.toml", base + "intra_cell_forces = false\n"), "--out", d_off)
+        sempp("run", self.write("on.toml", base), "--out", d_on)
+        self.assertEqual(self.frame_positions(d_off, 0), self.frame_positions(d_off, 1))  # no force, no noise
+        self.assertNotEqual(self.frame_positions(d_on, 0), self.frame_positions(d_on, 1))
+
+
 class Resume(Base):
     LONG = SHORT + ["--set", "stages.adhere.duration=40", "--set", "output.checkpoint_interval=1"]
 
@@ -311,6 +351,11 @@ class BadInput(Base):
                           "cells[0].center: needs 2 values")
         self.expect_error(self.BASE + '[walls.w]\naxis = "z"\nposition = 0.0\nside = "above"\n',
                           "walls.w.axis: axis z does not exist in 2D")
+
+    def test_periodic_box_smaller_than_the_interaction_range(self):
+        self.expect_error(self.BASE.replace("dimension = 2", 'dimension = 2\nboundary = ["periodic", "open"]\n'
+                                            'box_lo = ["-5 um", "-5 um"]\nbox_hi = ["5 um", "5 um"]'),
+                          "periodic box length along axis x")
 
     def test_bad_overrides(self):
         self.expect_error(self.BASE, "--set stages.grow.dt: no entry \"grow\" in stages (entries: relax)",

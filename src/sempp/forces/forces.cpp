@@ -63,16 +63,14 @@ void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list,
                        std::vector<Vec3>& force, ForceWorkspace& work) {
   const std::size_t n = s.slots();
   const LawArrays laws(*ff.pairs);
-  work.signed_phi.resize(n);
-  work.inv_phi2.resize(n);
-  double* phi = work.signed_phi.data();
-  double* inv_phi2 = work.inv_phi2.data();
+  work.records.resize(n);
+  KernelRecord* rec = work.records.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    phi[i] = signed_phi(s.phi[i], s.phi_state[i]);
-    inv_phi2[i] = 1.0 / (s.phi[i] * s.phi[i]);
+    const Vec3& x = s.position[i];
+    rec[i] = {x.x, x.y, x.z, signed_phi(s.phi[i], s.phi_state[i])};
   }
-  ShortKernelInput in{s.position.data(), phi, inv_phi2, &laws, {0, 0, 0}, {0, 0, 0}};
+  ShortKernelInput in{rec, &laws, {0, 0, 0}, {0, 0, 0}};
   for (int a = 0; a < D; ++a)
     if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
   force.resize(n);
@@ -164,6 +162,9 @@ double stable_time_step_dim(const ElementStore& s, const neighbors::VerletList& 
 }
 
 }  // namespace
+
+ForceWorkspace::ForceWorkspace() = default;
+ForceWorkspace::~ForceWorkspace() = default;
 
 void compute_forces(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
                     std::vector<Vec3>& force, ForceWorkspace& work, ForceKernel kernel) {

@@ -22,10 +22,14 @@ struct ForceField {
 // sem_pair.hpp pair by pair, the oracle the fast path is tested against.
 enum class ForceKernel { Fast, Reference };
 
+struct KernelRecord;
+
 // Buffers reused from step to step (no allocation in the step loop).
 struct ForceWorkspace {
-  std::vector<double> signed_phi, inv_phi2;  // per element, for the fast kernel
-  std::vector<Vec3> pair_force;              // per long pair
+  ForceWorkspace();
+  ~ForceWorkspace();
+  std::vector<KernelRecord> records;  // per element, for the fast kernel
+  std::vector<Vec3> pair_force;       // per long pair
 };
 
 // force[i] = total force on slot i (N); zero for dead slots.

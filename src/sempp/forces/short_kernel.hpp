@@ -3,8 +3,7 @@
 // same law as sem_pair.hpp, evaluated kLanes neighbours at a time without branches.
 //   E = exp(rho - rho k r^2 / phi^2),  F/r = force_pref E (2E - a),  a = alpha + 8 (1 - phi) dep,
 //   zero unless r^2 < r_c^2 max(1, phi^2) and phi > 0.
-// 1/phi^2 is precomputed per element (1/phi_i^2 1/phi_j^2 = 1/phi^2), the minimum image is
-// d - L round(d / L) with L = 0 on open axes.
+// The minimum image is d - L round(d / L) with L = 0 on open axes.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -37,40 +36,42 @@ struct LawArrays {
   }
 };
 
-struct ShortKernelInput {
-  const Vec3* pos;
-  const double* phi;       // phi, with the sign bit set for a depolymerizing element (-0.0 included)
-  const double* inv_phi2;  // 1/phi^2 (inf at phi = 0)
-  const LawArrays* laws;
-  double L[3], inv_L[3];   // periodic lengths, 0 on open axes
+// Per-element data the kernel gathers for every neighbour, in one 32-byte record: position and
+// phi, with the depolymerizing flag in phi's sign bit (-0.0 included).
+struct alignas(32) KernelRecord {
+  double x, y, z, q;
 };
 
-// phi with the depolymerizing flag in its sign bit, so one load carries both.
 inline double signed_phi(double phi, PhiState state) { return state == PhiState::Depolymerizing ? -phi : phi; }
+
+struct ShortKernelInput {
+  const KernelRecord* rec;
+  const LawArrays* laws;
+  double L[3], inv_L[3];  // periodic lengths, 0 on open axes
+};
 
 template <int D, bool kOneType>
 Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletList& list, Slot i) {
   using simd::vd;
   using simd::vi;
   constexpr int W = simd::kLanes;
-  const Vec3 xi = in.pos[i];
-  const double q_i = in.phi[i], ip_i = in.inv_phi2[i];
-  const double phi_i = std::abs(q_i), dep_i = std::signbit(q_i) ? 1.0 : 0.0;
+  const KernelRecord ri = in.rec[i];
+  const double phi_i = std::abs(ri.q), dep_i = std::signbit(ri.q) ? 1.0 : 0.0;
   const LawArrays& L = *in.laws;
   const Slot* row = list.row(i);
   const std::uint8_t* law_row = list.law_row(i);
   const std::uint32_t m = list.row_size(i);
   vd fx{}, fy{}, fz{};
   for (std::uint32_t k = 0; k < m; k += W) {
-    vd xj, yj, zj{}, qj, ipj;
+    vd xj, yj, zj{}, qj;
     vi law, valid;
     for (int l = 0; l < W; ++l) {
       const bool in_row = k + l < m;
       const Slot j = in_row ? row[k + l] : i;  // padding: i itself, masked out
-      const Vec3 p = in.pos[j];
+      const KernelRecord& p = in.rec[j];
       xj[l] = p.x, yj[l] = p.y;
       if constexpr (D == 3) zj[l] = p.z;
-      qj[l] = in.phi[j], ipj[l] = in.inv_phi2[j];
+      qj[l] = p.q;
       law[l] = in_row ? law_row[k + l] : 0;
       valid[l] = in_row ? -1 : 0;
     }
@@ -88,7 +89,7 @@ Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletLis
         rho[l] = L.rho[li], rho_k[l] = L.rho_k[li], pref[l] = L.pref[li], alpha[l] = L.alpha[li], rc2[l] = L.rc2[li];
       }
     }
-    vd dx = xi.x - xj, dy = xi.y - yj, dz = xi.z - zj;
+    vd dx = ri.x - xj, dy = ri.y - yj, dz = ri.z - zj;
     dx -= in.L[0] * simd::round_nearest(dx * in.inv_L[0]);
     dy -= in.L[1] * simd::round_nearest(dy * in.inv_L[1]);
     if constexpr (D == 3) dz -= in.L[2] * simd::round_nearest(dz * in.inv_L[2]);
@@ -99,7 +100,7 @@ Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletLis
     const vi abs_bits = qbits & 0x7fffffffffffffffLL;
     const vd phi = phi_i * (vd)abs_bits;
     const vd dep = simd::select(dep_j, simd::broadcast(1.0), simd::broadcast(dep_i));
-    const vd e = simd::exp(rho - rho_k * r2 * (ip_i * ipj));
+    const vd e = simd::exp(rho - rho_k * r2 / (phi * phi));  // phi = 0: inf or nan, masked below
     const vd a = alpha + dep * (8.0 * (1.0 - phi));
     const vd fr = pref * e * (2.0 * e - a);
     const vi ok = valid & (r2 < rc2 * simd::max(simd::broadcast(1.0), phi * phi)) & (phi > 0.0);

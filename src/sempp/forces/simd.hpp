@@ -1,6 +1,8 @@
 #pragma once
 // Portable SIMD over doubles with GCC vector extensions; exp from glibc's libmvec (the x86-64
 // vector function ABI: _ZGVeN8v_exp on AVX-512, _ZGVdN4v_exp on AVX2, _ZGVbN2v_exp otherwise).
+// Lanes are filled by scalar loads: on the development machine (AMD EPYC, AVX-512) the hardware
+// gather instructions made the kernel about 25 % slower.
 // The width is fixed at compile time, so results do not depend on the thread count.
 #include <cstdint>
 
@@ -42,6 +44,8 @@ inline vd exp(vd x) {
 }
 
 inline vd broadcast(double x) { return vd{} + x; }
+
+
 
 // Round to nearest (ties to even) for |x| < 2^51, without a library call.
 inline vd round_nearest(vd x) {

@@ -231,6 +231,17 @@ void prepare_directory(const std::string& dir, bool resume, bool force) {
 
 }  // namespace
 
+std::unique_ptr<Simulation> make_simulation(const LoadedScenario& loaded, const std::string& scenario_path) {
+  std::string initial;
+  if (loaded.scenario.initial_checkpoint) {
+    fs::path p(*loaded.scenario.initial_checkpoint);
+    if (p.is_relative()) p = fs::path(scenario_path).parent_path() / p;
+    if (!file_exists(p.string())) throw InputError("initial.checkpoint: no file " + p.string());
+    initial = decode_checkpoint(read_file(p.string()), p.string()).state;
+  }
+  return std::make_unique<Simulation>(loaded.scenario, initial);
+}
+
 std::string output_directory(const RunOptions& o) {
   if (!o.out_dir.empty()) return o.out_dir;
   return (fs::path("out") / fs::path(o.scenario_path).stem()).string();
@@ -244,13 +255,6 @@ void run_scenario(const RunOptions& options) {
   if (options.threads < 0) throw InputError("--threads must be >= 1 (got " + std::to_string(options.threads) + ")");
   if (options.threads > 0) omp_set_num_threads(options.threads);
 
-  std::string initial;
-  if (loaded.scenario.initial_checkpoint) {
-    fs::path p(*loaded.scenario.initial_checkpoint);
-    if (p.is_relative()) p = fs::path(options.scenario_path).parent_path() / p;
-    if (!file_exists(p.string())) throw InputError("initial.checkpoint: no file " + p.string());
-    initial = decode_checkpoint(read_file(p.string()), p.string()).state;
-  }
   const std::string dir = output_directory(options);
   std::optional<Checkpoint> resume;
   if (options.resume) {
@@ -260,8 +264,10 @@ void run_scenario(const RunOptions& options) {
     if (resume->meta.scenario_json != to_json_text(loaded.resolved))
       throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck);
   }
-  Simulation sim(loaded.scenario, initial);
+  const std::unique_ptr<Simulation> simulation = make_simulation(loaded, options.scenario_path);
+  Simulation& sim = *simulation;
   if (resume) sim.load_state(resume->state);
+  sim.engine().compute_forces();  // builds the lists: a box too small for the cutoff is reported now
   prepare_directory(dir, options.resume, options.force);
 
   RunOutput out(dir, loaded, options, resume ? &*resume : nullptr);

@@ -8,11 +8,18 @@
 //   cells.csv         per-cell time series, long format
 //   checkpoint/       state.ckpt: the complete state, for --resume
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+namespace sempp {
+class Simulation;
+}
+
 namespace sempp::io {
+
+struct LoadedScenario;
 
 struct RunOptions {
   std::string scenario_path;
@@ -28,6 +35,10 @@ struct RunOptions {
 // Runs to completion; throws InputError before any simulation work for bad input, RuntimeError
 // when the run cannot continue (the last checkpoint is kept).
 void run_scenario(const RunOptions& options);
+
+// The simulation a scenario starts with, its [initial] checkpoint (a path relative to the scenario
+// file) loaded.
+std::unique_ptr<Simulation> make_simulation(const LoadedScenario& loaded, const std::string& scenario_path);
 
 // The output directory run_scenario uses for these options.
 std::string output_directory(const RunOptions& options);

@@ -434,6 +434,23 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
       sc.walls.push_back(wd);
     }
 
+  if (auto* cons = R["constraints"].as_table())
+    for (auto&& [k, node] : *cons) {
+      const toml::table& c = *node.as_table();
+      ConstraintDef cd;
+      cd.name = std::string(k.str());
+      const std::string at = "constraints." + cd.name;
+      cd.axis = str(c, "axis")[0] - 'x';
+      if (cd.axis >= d) r.fail(at + ".axis", "axis " + str(c, "axis") + " does not exist in " + std::to_string(d) + "D");
+      cd.min = num(c, "min"), cd.max = num(c, "max");
+      if (!(cd.max >= cd.min)) r.fail(at + ".max", "must be >= min");
+      for (double id : nums(c, "cells")) {
+        if (id < 0 || id != std::floor(id)) r.fail(at + ".cells", "needs cell ids (integers >= 0)");
+        cd.cells.push_back(static_cast<CellId>(id));
+      }
+      sc.constraints.push_back(cd);
+    }
+
   auto check_len = [&](const std::vector<double>& v, const std::string& at) {
     if (static_cast<int>(v.size()) != d) r.fail(at, "needs " + std::to_string(d) + " values, one per axis (got " + std::to_string(v.size()) + ")");
   };
@@ -502,6 +519,12 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
         if (std::none_of(sc.walls.begin(), sc.walls.end(), [&](const WallDef& x) { return x.name == w; }))
           r.fail(at + ".walls", "no wall named \"" + w + "\"");
     }
+    sd.intra_cell_forces = st["intra_cell_forces"].value<bool>().value();
+    sd.inter_cell_forces = st["inter_cell_forces"].value<bool>().value();
+    sd.constraints = strs(st, "constraints");
+    for (const std::string& c : sd.constraints)
+      if (std::none_of(sc.constraints.begin(), sc.constraints.end(), [&](const ConstraintDef& x) { return x.name == c; }))
+        r.fail(at + ".constraints", "no constraint named \"" + c + "\"");
     if (st.contains("temperature") && st.contains("diffusion"))
       r.fail(at + ".diffusion", "give either temperature or diffusion, not both");
     sd.noise.temperature = opt_num(st, "temperature");

@@ -62,6 +62,16 @@ void Engine::remove_now(Slot s) {
   --cells[elements.cell[s]].elements;
 }
 
+void Engine::set_pair_table(PairTable pairs) {
+  require(pairs.types() == config_.pairs.types(), "number of cell types of the new pair table",
+          "the engine's number of types", pairs.types());
+  bool same_reach = true;
+  for (int a = 0; a < pairs.types(); ++a)
+    for (int b = 0; b < pairs.types(); ++b) same_reach = same_reach && pairs.reach(a, b) == config_.pairs.reach(a, b);
+  config_.pairs = std::move(pairs);
+  if (!same_reach) rebuild_requested_ = true;
+}
+
 void Engine::set_dt(double dt) {
   require(dt > 0.0, "dt", "> 0 s", dt);
   if (dt == config_.dt) return;  // keep the clock's origin: t is then the same in a resumed run

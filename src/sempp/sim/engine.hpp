@@ -61,6 +61,8 @@ class Engine {
   const EngineConfig& config() const { return config_; }
   Noise& noise() { return config_.noise; }
   std::vector<Wall>& walls() { return config_.walls; }
+  // Replaces the pair laws (same cell types); the lists are rebuilt when a reach changed.
+  void set_pair_table(PairTable pairs);
   ForceField force_field() const { return {&config_.pairs, &config_.walls}; }
 
   // Forces of the last step (N), by slot; refreshed by compute_forces().

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sempp/core/box.hpp"
+#include "sempp/core/ids.hpp"
 #include "sempp/potentials/wall_lj93.hpp"
 #include "sempp/sim/schema.hpp"
 
@@ -85,11 +86,23 @@ struct LatticeDef {
   double element_jitter = 0.05;   // r_eq
 };
 
+// Elements inside the slab min <= x[axis] <= max when a stage listing the constraint starts
+// (optionally only those of the given cells) are held fixed during that stage.
+struct ConstraintDef {
+  std::string name;
+  int axis = 2;
+  double min = 0.0, max = 0.0;  // m
+  std::vector<CellId> cells;    // empty: every cell
+};
+
 struct StageDef {
   std::string name;
   double duration = 0.0;  // s
   double dt = 1e-3;       // s
   std::optional<std::vector<std::string>> walls;  // active walls; default: all
+  bool intra_cell_forces = true;                  // pair forces within cells
+  bool inter_cell_forces = true;                  // pair forces between cells (adhesion)
+  std::vector<std::string> constraints;           // active constraints
   NoiseDef noise;                                 // overrides the system's
   std::vector<std::string> processes;
   std::optional<double> frame_interval, observable_interval, checkpoint_interval;  // s
@@ -110,6 +123,7 @@ struct Scenario {
   std::vector<CellTypeDef> types;
   std::vector<HeterotypicDef> heterotypic;
   std::vector<WallDef> walls;
+  std::vector<ConstraintDef> constraints;
   std::vector<CellDef> cells;
   std::vector<LatticeDef> lattices;
   std::optional<std::string> initial_checkpoint;  // elements and cells loaded from another run

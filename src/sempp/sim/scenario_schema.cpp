@@ -84,6 +84,14 @@ Schema build() {
   b.number("walls.*.cutoff", "r_eq", 2.5, 0, kInf, "cutoff distance, in units of r_eq of `type`", true);
   b.key("walls.*.type", ValueKind::String, "", "cell type whose u0_intra and r_eq are the units (default: the first type)");
 
+  b.table(K::Named, "constraints",
+          "One table per constraint, [constraints.NAME]: the elements inside a slab when a stage listing the "
+          "constraint starts are held fixed during that stage.");
+  b.choice("constraints.*.axis", {"x", "y", "z"}, std::nullopt, "normal axis of the slab").required = true;
+  b.number("constraints.*.min", "m", std::nullopt, -kInf, kInf, "lower face of the slab").required = true;
+  b.number("constraints.*.max", "m", std::nullopt, -kInf, kInf, "upper face of the slab").required = true;
+  b.key("constraints.*.cells", ValueKind::Numbers, "", "only elements of these cell ids (default: all cells)");
+
   b.table(K::Array, "cells", "Cells placed one by one.");
   b.key("cells[].type", ValueKind::String, "", "cell type (required when there is more than one)");
   b.key("cells[].center", ValueKind::Numbers, "m", "centre, one value per axis").required = true;
@@ -115,6 +123,10 @@ Schema build() {
   b.number("stages[].duration", "s", std::nullopt, 0, kInf, "simulated time of the stage", true).required = true;
   b.number("stages[].dt", "s", std::nullopt, 0, kInf, "time step", true).required = true;
   b.key("stages[].walls", ValueKind::Strings, "", "walls present during the stage (default: all)");
+  b.key("stages[].intra_cell_forces", ValueKind::Boolean, "", "pair forces within cells").default_value = true;
+  b.key("stages[].inter_cell_forces", ValueKind::Boolean, "", "pair forces between cells").default_value = true;
+  b.key("stages[].constraints", ValueKind::Strings, "", "constraints active during the stage").default_value =
+      std::vector<std::string>{};
   b.number("stages[].temperature", "K", std::nullopt, 0, kInf, "overrides system.temperature during the stage");
   b.number("stages[].diffusion", "m^2/s", std::nullopt, 0, kInf, "overrides the noise with a fixed D during the stage");
   KeySpec& procs = b.key("stages[].processes", ValueKind::Strings, "", "processes running during the stage");

@@ -38,35 +38,50 @@ Wall wall_of(const WallDef& w, const Scenario& s, const std::vector<potentials::
 
 }  // namespace
 
-EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledParams>& scaled) {
-  EngineConfig c;
-  c.box = s.system.box;
-  c.box.dim = s.system.dimension;
-  scaled.clear();
+std::vector<potentials::ScaledParams> scaled_parameters(const Scenario& s) {
+  std::vector<potentials::ScaledParams> out;
+  for (const CellTypeDef& t : s.types)
+    out.push_back(potentials::scale_parameters(
+        {s.system.dimension, t.radius, t.elements, t.stiffness, t.viscosity, t.rho, t.lambda}));
+  return out;
+}
+
+PairTable pair_table(const Scenario& s, const std::vector<potentials::ScaledParams>& scaled, bool intra_on,
+                     bool inter_on) {
+  const double intra = intra_on ? 1.0 : 0.0, inter = inter_on ? 1.0 : 0.0;
   std::vector<TypeLaws> laws;
-  double min_req = std::numeric_limits<double>::infinity();
-  for (const CellTypeDef& t : s.types) {
-    const auto p = potentials::scale_parameters(
-        {s.system.dimension, t.radius, t.elements, t.stiffness, t.viscosity, t.rho, t.lambda});
-    scaled.push_back(p);
+  for (std::size_t k = 0; k < s.types.size(); ++k) {
+    const CellTypeDef& t = s.types[k];
+    const auto& p = scaled[k];
     TypeLaws l;
-    l.intra = {p.u0, p.r_eq, t.rho, t.alpha, t.cutoff};
-    l.inter = {t.inter_strength * p.u0, p.r_eq, t.rho, t.inter_alpha, t.cutoff};
+    l.intra = {intra * p.u0, p.r_eq, t.rho, t.alpha, t.cutoff};
+    l.inter = {inter * t.inter_strength * p.u0, p.r_eq, t.rho, t.inter_alpha, t.cutoff};
     l.nucleus_r_min = t.nucleus_r_min;
     laws.push_back(l);
-    c.sce_drag.push_back(p.eta);
-    min_req = std::min(min_req, p.r_eq);
   }
   std::map<std::pair<int, int>, potentials::MorseParams> hetero;
   for (const HeterotypicDef& h : s.heterotypic) {
     const int a = s.type_index(h.type_a), b = s.type_index(h.type_b);
     const CellTypeDef &ta = s.types[a], &tb = s.types[b];
     hetero[{std::min(a, b), std::max(a, b)}] = {
-        h.strength * std::sqrt(scaled[a].u0 * scaled[b].u0), 0.5 * (scaled[a].r_eq + scaled[b].r_eq),
+        inter * h.strength * std::sqrt(scaled[a].u0 * scaled[b].u0), 0.5 * (scaled[a].r_eq + scaled[b].r_eq),
         0.5 * (ta.rho + tb.rho), h.alpha.value_or(0.5 * (ta.inter_alpha + tb.inter_alpha)),
         0.5 * (ta.cutoff + tb.cutoff)};
   }
-  c.pairs = PairTable(laws, hetero);
+  return PairTable(laws, hetero);
+}
+
+EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledParams>& scaled) {
+  EngineConfig c;
+  c.box = s.system.box;
+  c.box.dim = s.system.dimension;
+  scaled = scaled_parameters(s);
+  double min_req = std::numeric_limits<double>::infinity();
+  for (const auto& p : scaled) {
+    c.sce_drag.push_back(p.eta);
+    min_req = std::min(min_req, p.r_eq);
+  }
+  c.pairs = pair_table(s, scaled, true, true);
   for (const WallDef& w : s.walls) c.walls.push_back(wall_of(w, s, scaled));
   c.noise = noise_of(s.system.noise);
   c.dt = s.stages.empty() ? 1e-3 : s.stages.front().dt;
@@ -157,6 +172,22 @@ void Simulation::apply_stage_settings() {
   e.walls() = walls;
   const bool overridden = st.noise.temperature || st.noise.diffusion;
   e.noise() = noise_of(overridden ? st.noise : scenario_.system.noise);
+  e.set_pair_table(pair_table(scenario_, scaled_, st.intra_cell_forces, st.inter_cell_forces));
+}
+
+void Simulation::apply_constraints() {
+  // Freeze constraints select the elements inside their slab when the stage starts.
+  const StageDef& st = scenario_.stages[stage_];
+  ElementStore& s = engine_->elements;
+  for (Slot i = 0; i < s.slots(); ++i) s.flags[i] &= ~flag::kFrozen;
+  for (const ConstraintDef& c : scenario_.constraints) {
+    if (std::find(st.constraints.begin(), st.constraints.end(), c.name) == st.constraints.end()) continue;
+    for (Slot i = 0; i < s.slots(); ++i) {
+      const double x = s.position[i][c.axis];
+      if (s.alive(i) && x >= c.min && x <= c.max && (c.cells.empty() || std::find(c.cells.begin(), c.cells.end(), s.cell[i]) != c.cells.end()))
+        s.flags[i] |= flag::kFrozen;
+    }
+  }
 }
 
 void Simulation::run(RunObserver& observer) {
@@ -167,7 +198,8 @@ void Simulation::run(RunObserver& observer) {
       if (std::find(st.processes.begin(), st.processes.end(), process_names_[k]) != st.processes.end())
         active.push_back(processes_[k].get());
     apply_stage_settings();
-    if (stage_step_ == 0 && !resumed_) {
+    if (stage_step_ == 0 && !resumed_) {  // a resumed stage has its frozen flags in the state
+      apply_constraints();
       for (Process* p : active) p->begin_stage(*this);
     }
     observer.stage_begin(*this);

@@ -77,6 +77,7 @@ class Simulation {
   void build_initial_state(std::string_view initial_state);
   void read_state(std::string_view bytes, bool elements_only);
   void apply_stage_settings();
+  void apply_constraints();
   bool due(double interval, std::uint64_t step) const;
 
   Scenario scenario_;
@@ -93,5 +94,9 @@ class Simulation {
 
 // Engine parameters a scenario implies (for `sempp check` and tests).
 EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledParams>& scaled);
+std::vector<potentials::ScaledParams> scaled_parameters(const Scenario& s);  // Eq. 6 per cell type
+// The pair laws, with the intra- or inter-cell laws switched off (u0 = 0) when asked.
+PairTable pair_table(const Scenario& s, const std::vector<potentials::ScaledParams>& scaled, bool intra_on,
+                     bool inter_on);
 
 }  // namespace sempp
