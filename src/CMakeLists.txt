@@ -8,17 +8,19 @@ add_library(sempp
   sempp/neighbors/cell_grid.cpp
   sempp/neighbors/verlet_list.cpp
   sempp/integrate/brownian.cpp
+  sempp/cell/anatomy.cpp
   sempp/sim/engine.cpp
   sempp/sim/initial_state.cpp
   sempp/sim/schema.cpp
   sempp/sim/scenario_schema.cpp
   sempp/sim/process.cpp
   sempp/sim/processes/growth.cpp
+  sempp/sim/processes/anatomy.cpp
   sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(sempp SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options mvec)
+target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options mvec PRIVATE Eigen3::Eigen)
 target_compile_definitions(sempp PUBLIC SEMPP_VERSION="${PROJECT_VERSION}")
 
 # File formats and output: scenario files, frames, tables, checkpoints.
@@ -31,3 +33,6 @@ add_library(sempp_io
   sempp/io/run.cpp
 )
 target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLIB nlohmann_json::nlohmann_json)
+
+# Eigen's AVX-512 code trips a false -Wmaybe-uninitialized in GCC 12's intrinsic headers.
+set_source_files_properties(sempp/cell/anatomy.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -35,3 +35,4 @@ set_tests_properties(cli_physics PROPERTIES LABELS unit)
 add_test(NAME scenario_runs COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_run.py
                                     $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
+sempp_test(test_anatomy unit/test_anatomy.cpp)

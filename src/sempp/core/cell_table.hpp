@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sempp/core/ids.hpp"
+#include "sempp/core/vec.hpp"
 
 namespace sempp {
 
@@ -12,6 +13,8 @@ struct Cell {
   std::uint16_t type = 0;
   bool alive = true;
   std::uint32_t elements = 0;  // live elements, the nucleus included
+  Vec3 polarity{};             // unit polarity vector p_i (Sec. 2.2.2), 0 until known
+  double elongation = 0.0;     // major / minor axis of the fitted ellipse (ellipsoid), 0 until known
 };
 
 class CellTable {
@@ -19,7 +22,9 @@ class CellTable {
   std::vector<Cell> rows;
 
   CellId create(std::uint16_t type) {
-    rows.push_back(Cell{type, true, 0});
+    Cell c;
+    c.type = type;
+    rows.push_back(c);
     return static_cast<CellId>(rows.size() - 1);
   }
   std::size_t size() const { return rows.size(); }

@@ -20,6 +20,10 @@ Slot ElementStore::add(const ElementInit& init) {
   ramp_start.push_back(0.0);
   ramp_duration.push_back(0.0);
   flags.push_back(0);
+  normal.push_back(Vec3{});
+  polar.push_back(0.0);
+  density_int.push_back(0);
+  density_ext.push_back(0);
   return s;
 }
 

@@ -41,12 +41,18 @@ class ElementStore {
   std::vector<PhiState> phi_state;
   std::vector<double> ramp_from, ramp_to, ramp_start, ramp_duration;
   std::vector<std::uint32_t> flags;
+  // Cell anatomy (Sec. 2.2), as last computed by its processes: outward normal estimate (unit or
+  // 0), polar distance p (Eq. 10, m), neighbour counts within R_dens (same cell, other cells).
+  std::vector<Vec3> normal;
+  std::vector<double> polar;
+  std::vector<std::uint16_t> density_int, density_ext;
 
   // Applies f to every column, in a fixed order (permutation, resize, serialisation).
   template <class F>
   void for_each_column(F&& f) {
     f(position), f(id), f(cell), f(type), f(kind), f(radius), f(drag), f(phi), f(phi_state);
     f(ramp_from), f(ramp_to), f(ramp_start), f(ramp_duration), f(flags);
+    f(normal), f(polar), f(density_int), f(density_ext);
   }
   template <class F>
   void for_each_column(F&& f) const {

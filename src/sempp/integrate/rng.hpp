@@ -14,6 +14,7 @@ enum class Stream : std::uint64_t {
   BrownianNoise = 0,  // per element: thermal noise xi of Eq. 5
   Growth = 1,         // per cell: which element duplicates (growth from one element)
   Initialization = 2, // per element or cell: jitter of generated initial states
+  Polarity = 3,       // per cell: rotational noise of an imposed polarity
 };
 
 struct Key {

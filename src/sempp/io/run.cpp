@@ -114,7 +114,12 @@ class RunOutput final : public RunObserver {
         h += name;
       }
       observables_->write(h + "\n");
-      cells_->write(dim == 3 ? "time,cell,type,elements,x,y,z,rg\n" : "time,cell,type,elements,x,y,rg\n");
+      std::string ch = dim == 3 ? "time,cell,type,elements,x,y,z,rg" : "time,cell,type,elements,x,y,rg";
+      for (const std::string& c : o.cell_columns) {
+        ch += ',';
+        ch += c;
+      }
+      cells_->write(ch + "\n");
       header_written_ = true;
     }
     std::string row;
@@ -128,7 +133,12 @@ class RunOutput final : public RunObserver {
     for (const auto& c : o.cells) {
       rows += t + "," + std::to_string(c.cell) + "," + std::to_string(c.type) + "," + std::to_string(c.elements) + "," +
               format_double(c.centroid.x) + "," + format_double(c.centroid.y) + "," +
-              (dim == 3 ? format_double(c.centroid.z) + "," : "") + format_double(c.rg) + "\n";
+              (dim == 3 ? format_double(c.centroid.z) + "," : "") + format_double(c.rg);
+      for (double v : c.extra) {
+        rows += ',';
+        rows += format_double(v);
+      }
+      rows += "\n";
     }
     cells_->write(rows);
   }

@@ -45,6 +45,10 @@ Slot Engine::insert_copy(Slot parent, double ramp_duration) {
   e.phi = 0.0;
   const Slot child = elements.add(e);
   elements.flags[child] = elements.flags[parent] & ~flag::kDead;
+  elements.normal[child] = elements.normal[parent];
+  elements.polar[child] = elements.polar[parent];
+  elements.density_int[child] = elements.density_int[parent];
+  elements.density_ext[child] = elements.density_ext[parent];
   elements.start_ramp(child, PhiState::Polymerizing, 1.0, time(), ramp_duration);
   ++cells[e.cell].elements;
   if (!rebuild_requested_ && !list_.add_copy(parent, child, elements, config_.pairs)) rebuild_requested_ = true;

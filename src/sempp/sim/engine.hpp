@@ -72,6 +72,12 @@ class Engine {
   double stable_time_step();  // see forces.hpp
 
   const neighbors::VerletList& neighbor_list() const { return list_; }
+  // The lists, valid for the current positions (rebuilt first if needed): for processes that
+  // visit neighbours.
+  const neighbors::VerletList& current_neighbor_list() {
+    refresh_lists();
+    return list_;
+  }
   void request_rebuild() { rebuild_requested_ = true; }
   // Compacts, sorts and rebuilds the neighbour lists now (before a checkpoint).
   void rebuild_now() { full_rebuild(); }

@@ -1,5 +1,6 @@
 #include "sempp/sim/process.hpp"
 
+#include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/processes/growth.hpp"
 
 namespace sempp {
@@ -7,6 +8,10 @@ namespace sempp {
 const std::vector<ProcessInfo>& process_registry() {
   static const std::vector<ProcessInfo> registry = {
       growth_process_info(),
+      nucleus_process_info(),
+      membrane_process_info(),
+      density_process_info(),
+      polarity_process_info(),
   };
   return registry;
 }

@@ -14,6 +14,7 @@
 namespace sempp {
 
 class Simulation;
+struct Observation;
 
 class Process {
  public:
@@ -25,8 +26,9 @@ class Process {
   // Complete state, for exact checkpoints.
   virtual std::string save() const { return {}; }
   virtual void load(std::string_view) {}
-  // Extra columns for observables.csv (name, value); the names must not change during a run.
-  virtual void observe(const Simulation&, std::vector<std::pair<std::string, double>>&) const {}
+  // Extra columns for observables.csv and cells.csv (Observation::add_*); the names must not
+  // change during a run.
+  virtual void observe(const Simulation&, Observation&) const {}
 };
 
 struct ProcessInfo {

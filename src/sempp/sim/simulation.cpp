@@ -207,14 +207,19 @@ void Simulation::run(RunObserver& observer) {
     const OutputDef& out = scenario_.output;
     for (;;) {
       const std::uint64_t s = stage_step_;
-      // The first step of a later stage is the state the previous stage ended with: no repeat.
-      if (!resumed_ && (s > 0 || stage_ == 0)) {
-        const bool edge = s == 0 || s == n;
-        if (out.frames && (edge || due(st.frame_interval.value_or(out.frame_interval), s))) {
-          observer.frame(*this);
-          ++frames_;
+      if (!resumed_) {
+        // Processes first (the last step of the stage included), so frames and tables show what
+        // they computed for this step; the first step of a later stage is the state the previous
+        // stage ended with, so it is not written again.
+        for (Process* p : active) p->step(*this);
+        if (s > 0 || stage_ == 0) {
+          const bool edge = s == 0 || s == n;
+          if (out.frames && (edge || due(st.frame_interval.value_or(out.frame_interval), s))) {
+            observer.frame(*this);
+            ++frames_;
+          }
+          if (edge || due(st.observable_interval.value_or(out.observable_interval), s)) observer.observables(*this);
         }
-        if (edge || due(st.observable_interval.value_or(out.observable_interval), s)) observer.observables(*this);
         if (s > 0 && (s == n || due(st.checkpoint_interval.value_or(out.checkpoint_interval), s))) {
           engine_->rebuild_now();
           observer.checkpoint(*this);
@@ -222,7 +227,6 @@ void Simulation::run(RunObserver& observer) {
       }
       resumed_ = false;
       if (s == n) break;
-      for (Process* p : active) p->step(*this);
       engine_->step();
       ++stage_step_;
       observer.progress(*this);
@@ -259,7 +263,7 @@ Observation Simulation::observe() const {
     const double n = count[c];
     const Vec3 mean = (1.0 / n) * sum[c];
     const double rg = std::sqrt(std::max(0.0, sum2[c] / n - norm2(mean)));
-    o.cells.push_back({c, e.cells[c].type, count[c], box.wrap(ref[c] + mean), rg});
+    o.cells.push_back({c, e.cells[c].type, count[c], box.wrap(ref[c] + mean), rg, {}});
     if (count[c] >= 2) rg_sum += rg, ++rg_cells;
   }
   o.system = {{"time", e.time()},
@@ -267,15 +271,19 @@ Observation Simulation::observe() const {
               {"cells", static_cast<double>(alive)},
               {"elements", static_cast<double>(s.live())},
               {"mean_rg", rg_cells ? rg_sum / static_cast<double>(rg_cells) : 0.0}};
-  for (const auto& p : processes_) p->observe(*this, o.system);
+  for (const auto& p : processes_) p->observe(*this, o);
   return o;
+}
+
+bool Simulation::has_process(const std::string& name) const {
+  return std::find(process_names_.begin(), process_names_.end(), name) != process_names_.end();
 }
 
 // ---- state ----
 
 namespace {
 constexpr char kStateMagic[8] = {'S', 'E', 'M', 'P', 'P', 'S', 'T', '1'};
-constexpr std::uint32_t kStateVersion = 1;
+constexpr std::uint32_t kStateVersion = 2;  // 2: anatomy columns, cell polarity
 }  // namespace
 
 std::string Simulation::save_state() const {
@@ -291,7 +299,7 @@ std::string Simulation::save_state() const {
   w.put(s.next_id());
   s.for_each_column([&](auto& column) { w.put_vector(column); });
   w.put(static_cast<std::uint64_t>(e.cells.size()));
-  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements);
+  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements), w.put(c.polarity), w.put(c.elongation);
   w.put_vector(grow_cells_);
   w.put(static_cast<std::uint64_t>(processes_.size()));
   for (std::size_t k = 0; k < processes_.size(); ++k) {
@@ -337,6 +345,8 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
     c.type = type_map.at(r.get<std::uint16_t>());
     c.alive = r.get<bool>();
     c.elements = r.get<std::uint32_t>();
+    c.polarity = r.get<Vec3>();
+    c.elongation = r.get<double>();
   }
   for (std::size_t i = 0; i < n; ++i) s.type[i] = type_map.at(s.type[i]);
   std::vector<CellId> grow;

@@ -3,7 +3,7 @@
 // order. Output, checkpoints and progress are left to a RunObserver (io/), so nothing here
 // touches files.
 //
-// At a step of a stage, in order: frame and observables if due, checkpoint if due, processes,
+// At a step of a stage, in order: processes, frame and observables if due, checkpoint if due,
 // engine step. Frames and observables are due at the first and last step of a stage and every
 // interval; checkpoints every interval and at the end of each stage. Before a checkpoint the
 // neighbour lists are rebuilt, so a run resumed from it repeats the uninterrupted run exactly.
@@ -41,8 +41,17 @@ struct Observation {
     std::uint32_t elements;
     Vec3 centroid;
     double rg;
+    std::vector<double> extra;  // values of cell_columns
   };
   std::vector<CellRow> cells;
+  std::vector<std::string> cell_columns;  // extra per-cell columns, from processes
+
+  void add_system(std::string name, double value) { system.emplace_back(std::move(name), value); }
+  template <class F>  // value(CellId) for every row
+  void add_cell_column(std::string name, F value) {
+    cell_columns.push_back(std::move(name));
+    for (CellRow& r : cells) r.extra.push_back(value(r.cell));
+  }
 };
 
 class Simulation {
@@ -62,6 +71,9 @@ class Simulation {
   std::uint64_t stage_steps(std::size_t k) const;
   bool finished() const { return stage_ >= scenario_.stages.size(); }
   std::uint64_t frames_written() const { return frames_; }
+  bool has_process(const std::string& name) const;
+  // True at the steps of the current stage that fall on `interval` (s); every step for 0.
+  bool due_now(double interval) const { return interval <= 0.0 || due(interval, stage_step_); }
 
   // Runs to the end of the protocol (or from where a loaded state stopped).
   void run(RunObserver& observer);

@@ -93,10 +93,10 @@ class Growth final : public Process {
     }
   }
 
-  void observe(const Simulation&, std::vector<std::pair<std::string, double>>& cols) const override {
+  void observe(const Simulation&, Observation& o) const override {
     std::size_t growing = 0;
     for (const auto& [id, cell] : cells_) growing += cell.events + 1 < cell.target ? 1 : 0;
-    cols.emplace_back("growing_cells", static_cast<double>(growing));
+    o.add_system("growing_cells", static_cast<double>(growing));
   }
 
  private:

@@ -1,0 +1,168 @@
+#include "sempp/cell/anatomy.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace sempp::cell {
+
+namespace {
+
+Vec3 separation(const Box& box, const Vec3& a, const Vec3& b) {
+  Vec3 d = box.minimum_image(a - b);
+  if (box.dim == 2) d.z = 0.0;
+  return d;
+}
+
+bool is_sce(const ElementStore& s, Slot i) { return s.alive(i) && s.kind[i] == ElementKind::Sce; }
+
+// Largest angular gap between the directions `angles` (rad, any order) and its bisector.
+std::pair<double, double> largest_gap(std::vector<double>& angles) {
+  if (angles.empty()) return {2.0 * std::numbers::pi, 0.0};
+  std::sort(angles.begin(), angles.end());
+  double best = angles.front() + 2.0 * std::numbers::pi - angles.back();  // across +-pi
+  double start = angles.back();
+  for (std::size_t k = 1; k < angles.size(); ++k)
+    if (angles[k] - angles[k - 1] > best) best = angles[k] - angles[k - 1], start = angles[k - 1];
+  return {best, start + 0.5 * best};
+}
+
+}  // namespace
+
+std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,
+                            const MembraneParams& p) {
+  const std::size_t n = s.slots();
+  std::size_t membrane = 0;
+#pragma omp parallel for schedule(static) reduction(+ : membrane)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!is_sce(s, i)) {
+      s.flags[i] &= ~flag::kMembrane;
+      continue;
+    }
+    const double r2max = p.radius[s.type[i]] * p.radius[s.type[i]];
+    const Slot* row = list.row(i);
+    bool is_membrane = false;
+    Vec3 normal{};
+    if (box.dim == 2) {
+      thread_local std::vector<double> angles;
+      angles.clear();
+      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+        const Slot j = row[k];
+        if (s.cell[j] != s.cell[i] || !is_sce(s, j)) continue;
+        const Vec3 d = separation(box, s.position[j], s.position[i]);
+        if (norm2(d) < r2max) angles.push_back(std::atan2(d.y, d.x));
+      }
+      const auto [gap, bisector] = largest_gap(angles);
+      is_membrane = gap > p.beta_threshold;
+      normal = {std::cos(bisector), std::sin(bisector), 0.0};
+    } else {
+      int n_int = 0, n_ext = 0;
+      Vec3 inward{};
+      const double rn2 = p.normal_radius[s.type[i]] * p.normal_radius[s.type[i]];
+      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+        const Slot j = row[k];
+        if (!is_sce(s, j)) continue;
+        const Vec3 d = separation(box, s.position[j], s.position[i]);
+        const double r2 = norm2(d);
+        if (s.cell[j] == s.cell[i] && r2 < rn2 && r2 > 0.0) inward += (1.0 / std::sqrt(r2)) * d;
+        if (r2 >= r2max) continue;
+        if (s.cell[j] == s.cell[i]) {
+          ++n_int;
+        } else {
+          ++n_ext;
+        }
+      }
+      is_membrane = n_int < p.n_int_threshold || n_ext > p.n_ext_threshold;
+      const double len = norm(inward);
+      normal = len > 0.0 ? (-1.0 / len) * inward : Vec3{};
+    }
+    s.normal[i] = normal;
+    if (is_membrane) s.flags[i] |= flag::kMembrane;
+    else s.flags[i] &= ~flag::kMembrane;
+    membrane += is_membrane ? 1 : 0;
+  }
+  return membrane;
+}
+
+void count_density(ElementStore& s, const neighbors::VerletList& list, const Box& box,
+                   const std::vector<double>& radius) {
+  const std::size_t n = s.slots();
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    std::uint32_t d_int = 0, d_ext = 0;
+    if (is_sce(s, i)) {
+      const double r2max = radius[s.type[i]] * radius[s.type[i]];
+      const Slot* row = list.row(i);
+      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+        const Slot j = row[k];
+        if (!is_sce(s, j) || norm2(separation(box, s.position[j], s.position[i])) >= r2max) continue;
+        (s.cell[j] == s.cell[i] ? d_int : d_ext) += 1;
+      }
+    }
+    s.density_int[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d_int, 65535));
+    s.density_ext[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d_ext, 65535));
+  }
+}
+
+std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box) {
+  // Serial accumulation in slot order: the same sums for any thread count.
+  std::vector<Vec3> ref(cells), sum(cells);
+  std::vector<std::array<double, 6>> second(cells, std::array<double, 6>{});  // xx yy zz xy xz yz
+  std::vector<Shape> out(cells);
+  for (Slot i = 0; i < s.slots(); ++i) {
+    if (!is_sce(s, i)) continue;
+    const CellId c = s.cell[i];
+    if (out[c].elements == 0) ref[c] = s.position[i];
+    const Vec3 d = separation(box, s.position[i], ref[c]);
+    sum[c] += d;
+    auto& m = second[c];
+    m[0] += d.x * d.x, m[1] += d.y * d.y, m[2] += d.z * d.z, m[3] += d.x * d.y, m[4] += d.x * d.z, m[5] += d.y * d.z;
+    ++out[c].elements;
+  }
+  const int dim = box.dim;
+  for (std::size_t c = 0; c < cells; ++c) {
+    Shape& sh = out[c];
+    if (sh.elements == 0) continue;
+    const double n = sh.elements;
+    const Vec3 mean = (1.0 / n) * sum[c];
+    sh.centroid = box.wrap(ref[c] + mean);
+    if (sh.elements < 2) continue;
+    const auto& m = second[c];
+    Eigen::Matrix3d C;
+    C << m[0] / n - mean.x * mean.x, m[3] / n - mean.x * mean.y, m[4] / n - mean.x * mean.z,
+        m[3] / n - mean.x * mean.y, m[1] / n - mean.y * mean.y, m[5] / n - mean.y * mean.z,
+        m[4] / n - mean.x * mean.z, m[5] / n - mean.y * mean.z, m[2] / n - mean.z * mean.z;
+    const Eigen::Index k = dim;  // 2D: the x-y block only
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C.topLeftCorner(k, k));
+    const Eigen::VectorXd l = eig.eigenvalues();  // ascending
+    const Eigen::VectorXd v = eig.eigenvectors().col(k - 1);
+    sh.major = {v(0), v(1), dim == 3 ? v(2) : 0.0};
+    const double l_min = std::max(l(0), 1e-300), l_max = std::max(l(k - 1), l_min);
+    sh.elongation = std::sqrt(l_max / l_min);
+  }
+  return out;
+}
+
+Vec3 orient_like(Vec3 axis, const Vec3& previous) {
+  const double first = axis.x != 0.0 ? axis.x : axis.y != 0.0 ? axis.y : axis.z;
+  if (norm2(previous) > 0.0 ? dot(axis, previous) < 0.0 : first < 0.0) axis = -axis;
+  return axis;
+}
+
+void set_polar_distances(ElementStore& s, const CellTable& cells, const std::vector<Shape>& shapes, const Box& box) {
+  const std::size_t n = s.slots();
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    const CellId c = s.cell[i];
+    s.polar[i] = is_sce(s, i) && c < shapes.size()
+                     ? dot(separation(box, s.position[i], shapes[c].centroid), cells[c].polarity)
+                     : 0.0;
+  }
+}
+
+}  // namespace sempp::cell

@@ -1,0 +1,60 @@
+#pragma once
+// Cell anatomy from element positions (Milde et al. 2014, Sec. 2.2.2, 2.2.4, 4.2): membrane
+// detection, neighbour densities, shape fit and polarity. Pure functions over the element store
+// and the engine's neighbour lists; each costs one pass over the lists (or over the elements).
+#include <cstdint>
+#include <vector>
+
+#include "sempp/core/box.hpp"
+#include "sempp/core/cell_table.hpp"
+#include "sempp/core/element_store.hpp"
+#include "sempp/neighbors/verlet_list.hpp"
+
+namespace sempp::cell {
+
+// Membrane detection (Sec. 2.2.4). 2D (Fig. 6): the same-cell neighbours within R_2d split the
+// circle into angular gaps; the element is membrane when the largest gap beta_max > beta_th, and
+// its outward normal is the bisector of that gap. 3D (Fig. 7): N_int same-cell and N_ext other-cell
+// neighbours within R_3d; membrane when N_int < N_int^th or N_ext > N_ext^th; normal
+// -sum of the unit vectors to the same-cell neighbours within R_n (>= R_3d: a wider average
+// follows the cell's curvature rather than the facets of its local packing), normalised.
+struct MembraneParams {
+  std::vector<double> radius;  // R_2d or R_3d per cell type (m); at most the list's reach
+  std::vector<double> normal_radius;  // 3D: neighbours averaged for the normal, per cell type (m)
+  double beta_threshold = 0.0; // rad (2D)
+  int n_int_threshold = 0;     // 3D
+  int n_ext_threshold = 0;     // 3D
+};
+
+// Sets flag::kMembrane and `normal` of every live SCE; returns the number of membrane elements.
+std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,
+                            const MembraneParams& p);
+
+// Cytoskeleton density (Sec. 4.2): d_int (same cell) and d_ext (other cells) = neighbour counts
+// within R_dens (per cell type, m); d = d_int + d_ext.
+void count_density(ElementStore& s, const neighbors::VerletList& list, const Box& box,
+                   const std::vector<double>& radius);
+
+// Shape of a cell: centroid, and the ellipse (2D) or ellipsoid (3D) with the same second moments as
+// its elements: axes along the eigenvectors of the covariance C = <(y - c)(y - c)^T>, semi-axes
+// proportional to sqrt(eigenvalues). Elongation = major / minor semi-axis = sqrt(l_max / l_min).
+struct Shape {
+  std::uint32_t elements = 0;  // SCEs used
+  Vec3 centroid{};
+  Vec3 major{};          // unit vector of the major axis (sign arbitrary), 0 for < 2 elements
+  double elongation = 0;  // >= 1; 0 for < 2 elements
+};
+
+// One shape per cell id (SCEs only; periodic images unwrapped about each cell's first element).
+std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box);
+
+// The axis `axis` (sign arbitrary) oriented like `previous` (dot >= 0), so a polarity taken from a
+// shape does not flip between evaluations (Fig. 4: p and p-hat); with no previous direction, the
+// first non-zero component is made positive.
+Vec3 orient_like(Vec3 axis, const Vec3& previous);
+
+// Polar distance of every live SCE (Eq. 10): p = (y - c_i) . p_i with the cell's centroid and
+// polarity (cells.polarity); 0 for cells without polarity.
+void set_polar_distances(ElementStore& s, const CellTable& cells, const std::vector<Shape>& shapes, const Box& box);
+
+}  // namespace sempp::cell

@@ -1,0 +1,325 @@
+#include "sempp/sim/processes/anatomy.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "sempp/cell/anatomy.hpp"
+#include "sempp/core/bytes.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/integrate/rng.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp {
+
+namespace {
+
+KeySpec interval_key() {
+  KeySpec k = key_spec("interval", ValueKind::Number, "s", "time between two evaluations (0: every step)");
+  k.default_value = 0.0;
+  k.min = 0.0;
+  return k;
+}
+
+KeySpec number_key(std::string name, std::string unit, double def, double lo, double hi, std::string doc,
+                   bool lo_open = true) {
+  KeySpec k = key_spec(std::move(name), ValueKind::Number, std::move(unit), std::move(doc));
+  k.default_value = def;
+  k.min = lo, k.max = hi, k.min_exclusive = lo_open;
+  return k;
+}
+
+// A radius in units of r_eq, per cell type in metres; it must lie within the neighbour lists' reach.
+std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key) {
+  std::vector<double> out;
+  for (std::size_t t = 0; t < sim.scaled().size(); ++t) {
+    const double cutoff = sim.scenario().types[t].cutoff;
+    require(in_req <= cutoff, key, "<= the cutoff of cell type " + sim.scenario().types[t].name + " (" +
+                                       format_double(cutoff) + " r_eq)", in_req);
+    out.push_back(in_req * sim.scaled()[t].r_eq);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- membrane
+
+class Membrane final : public Process {
+ public:
+  Membrane(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval", 0.0)) {
+    const bool two_d = sim.scenario().system.dimension == 2;
+    const double r = config_number(c, two_d ? "radius_2d" : "radius_3d", 0.0);
+    params_.radius = radius_per_type(sim, r, two_d ? "processes.membrane.radius_2d" : "processes.membrane.radius_3d");
+    params_.normal_radius =
+        radius_per_type(sim, config_number(c, "normal_radius_3d", 2.0), "processes.membrane.normal_radius_3d");
+    params_.beta_threshold = config_number(c, "beta_threshold", 0.0) * std::numbers::pi / 180.0;
+    params_.n_int_threshold = static_cast<int>(config_integer(c, "n_int_threshold", 0));
+    params_.n_ext_threshold = static_cast<int>(config_integer(c, "n_ext_threshold", 0));
+  }
+  void step(Simulation& sim) override {
+    if (!sim.due_now(interval_)) return;
+    Engine& e = sim.engine();
+    cell::detect_membrane(e.elements, e.current_neighbor_list(), e.config().box, params_);
+  }
+  void observe(const Simulation& sim, Observation& o) const override {
+    const ElementStore& s = sim.engine().elements;
+    std::vector<double> count(sim.engine().cells.size(), 0.0);
+    double sce = 0.0, membrane = 0.0;
+    for (Slot i = 0; i < s.slots(); ++i) {
+      if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+      sce += 1.0;
+      if (s.flags[i] & flag::kMembrane) membrane += 1.0, count[s.cell[i]] += 1.0;
+    }
+    o.add_system("membrane_fraction", sce > 0 ? membrane / sce : 0.0);
+    o.add_cell_column("membrane", [&](CellId c) { return count[c]; });
+  }
+
+ private:
+  double interval_;
+  cell::MembraneParams params_;
+};
+
+// ---------------------------------------------------------------- density
+
+class Density final : public Process {
+ public:
+  Density(const ProcessConfig& c, Simulation& sim)
+      : interval_(config_number(c, "interval", 0.0)),
+        radius_(radius_per_type(sim, config_number(c, "radius", 0.0), "processes.density.radius")) {}
+  void step(Simulation& sim) override {
+    if (!sim.due_now(interval_)) return;
+    Engine& e = sim.engine();
+    cell::count_density(e.elements, e.current_neighbor_list(), e.config().box, radius_);
+  }
+  void observe(const Simulation& sim, Observation& o) const override {
+    const ElementStore& s = sim.engine().elements;
+    double n = 0, d_int = 0, d_ext = 0;
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && s.kind[i] == ElementKind::Sce) n += 1, d_int += s.density_int[i], d_ext += s.density_ext[i];
+    o.add_system("mean_density_int", n > 0 ? d_int / n : 0.0);
+    o.add_system("mean_density_ext", n > 0 ? d_ext / n : 0.0);
+  }
+
+ private:
+  double interval_;
+  std::vector<double> radius_;
+};
+
+// ---------------------------------------------------------------- polarity
+
+class Polarity final : public Process {
+ public:
+  Polarity(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval", 0.0)) {
+    imposed_ = std::get<std::string>(c.at("mode")) == "imposed";
+    const auto& d = std::get<std::vector<double>>(c.at("direction"));
+    for (std::size_t a = 0; a < d.size() && a < 3; ++a) direction_[static_cast<int>(a)] = d[a];
+    if (sim.scenario().system.dimension == 2) direction_.z = 0.0;
+    require(norm(direction_) > 0.0, "processes.polarity.direction", "a non-zero vector", 0.0);
+    direction_ *= 1.0 / norm(direction_);
+    rotational_diffusion_ = config_number(c, "rotational_diffusion", 0.0);
+  }
+
+  void step(Simulation& sim) override {
+    if (!sim.due_now(interval_)) return;
+    Engine& e = sim.engine();
+    const Box& box = e.config().box;
+    const auto shapes = cell::fit_shapes(e.elements, e.cells.size(), box);
+    const double dt_eval = interval_ > 0.0 ? interval_ : e.dt();
+    for (CellId c = 0; c < e.cells.size(); ++c) {
+      Cell& cell = e.cells[c];
+      if (!cell.alive || shapes[c].elements == 0) continue;
+      cell.elongation = shapes[c].elongation;
+      if (imposed_) {
+        if (norm2(cell.polarity) == 0.0) cell.polarity = direction_;
+        if (rotational_diffusion_ > 0.0) cell.polarity = rotate(cell.polarity, sim, c, dt_eval, box.dim);
+      } else if (shapes[c].elements >= 2) {
+        cell.polarity = cell::orient_like(shapes[c].major, cell.polarity);
+      }
+    }
+    cell::set_polar_distances(e.elements, e.cells, shapes, box);
+  }
+
+  void observe(const Simulation& sim, Observation& o) const override {
+    const CellTable& cells = sim.engine().cells;
+    double sum = 0.0, n = 0.0;
+    for (const Cell& c : cells.rows)
+      if (c.alive && c.elongation > 0.0) sum += c.elongation, n += 1.0;
+    o.add_system("mean_elongation", n > 0 ? sum / n : 0.0);
+    o.add_cell_column("px", [&](CellId c) { return cells[c].polarity.x; });
+    o.add_cell_column("py", [&](CellId c) { return cells[c].polarity.y; });
+    if (sim.scenario().system.dimension == 3) o.add_cell_column("pz", [&](CellId c) { return cells[c].polarity.z; });
+    o.add_cell_column("elongation", [&](CellId c) { return cells[c].elongation; });
+  }
+
+ private:
+  // Rotational diffusion of a unit vector: angle increments sqrt(2 D_r dt) N(0, 1) per axis
+  // perpendicular to p (one angle in 2D), keyed by (seed, step, cell id).
+  Vec3 rotate(Vec3 p, const Simulation& sim, CellId c, double dt, int dim) const {
+    const auto xi = rng::normals({sim.scenario().system.seed, rng::Stream::Polarity, sim.engine().step_index(), c});
+    const double amp = std::sqrt(2.0 * rotational_diffusion_ * dt);
+    if (dim == 2) {
+      const double a = amp * xi[0], ca = std::cos(a), sa = std::sin(a);
+      return {ca * p.x - sa * p.y, sa * p.x + ca * p.y, 0.0};
+    }
+    Vec3 kick{amp * xi[0], amp * xi[1], amp * xi[2]};
+    kick -= dot(kick, p) * p;
+    p += kick;
+    return (1.0 / norm(p)) * p;
+  }
+
+  double interval_;
+  bool imposed_ = false;
+  Vec3 direction_{1, 0, 0};
+  double rotational_diffusion_ = 0.0;
+};
+
+// ---------------------------------------------------------------- nucleus
+
+// A nucleus element in every cell without one, when the first stage listing "nucleus" starts
+// (Sec. 4.1): the round(f N) elements nearest the cell's centroid are removed, and a nucleus of
+// radius R_nuc = f^(1/d) R + r_eq / 2 is inserted at the centroid with phi ramped 0 -> 1 over T_p.
+// R is the cell's radius estimated from its radius of gyration (sqrt(5/3) Rg in 3D, sqrt(2) Rg in
+// 2D), so the core the elements cannot enter (radius R_nuc - r_eq/2: element centres settle near
+// R_nuc, and each element fills about r_eq/2 around its centre) is the fraction f of the cell.
+class Nucleus final : public Process {
+ public:
+  Nucleus(const ProcessConfig& c, Simulation&)
+      : fraction_(config_number(c, "volume_fraction", 0.1)), ramp_(config_number(c, "ramp", 100.0)),
+        radius_(config_number(c, "radius", 0.0)) {}
+
+  void begin_stage(Simulation& sim) override {
+    if (done_) return;
+    done_ = true;
+    Engine& e = sim.engine();
+    ElementStore& s = e.elements;
+    const Box& box = e.config().box;
+    const int dim = box.dim;
+    std::vector<bool> has(e.cells.size(), false);
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && s.kind[i] == ElementKind::Nucleus) has[s.cell[i]] = true;
+    const auto shapes = cell::fit_shapes(s, e.cells.size(), box);
+    std::vector<std::vector<std::pair<double, Slot>>> by_distance(e.cells.size());
+    std::vector<double> rg2(e.cells.size(), 0.0);
+    for (Slot i = 0; i < s.slots(); ++i) {
+      if (!s.alive(i) || s.kind[i] != ElementKind::Sce || has[s.cell[i]]) continue;
+      Vec3 d = box.minimum_image(s.position[i] - shapes[s.cell[i]].centroid);
+      if (dim == 2) d.z = 0.0;
+      by_distance[s.cell[i]].emplace_back(norm2(d), i);
+      rg2[s.cell[i]] += norm2(d);
+    }
+    for (CellId c = 0; c < e.cells.size(); ++c) {
+      auto& list = by_distance[c];
+      if (!e.cells[c].alive || has[c] || list.size() < 2) continue;
+      const int type = e.cells[c].type;
+      const double r_eq = sim.scaled()[type].r_eq;
+      const double rg = std::sqrt(rg2[c] / static_cast<double>(list.size()));
+      const double R = (dim == 3 ? std::sqrt(5.0 / 3.0) : std::sqrt(2.0)) * rg;
+      const double r_nuc = radius_ > 0.0 ? radius_ : std::pow(fraction_, 1.0 / dim) * R + 0.5 * r_eq;
+      std::sort(list.begin(), list.end());
+      const auto remove = static_cast<std::size_t>(std::llround(fraction_ * static_cast<double>(list.size())));
+      for (std::size_t k = 0; k < remove && k + 1 < list.size(); ++k) e.remove_now(list[k].second);
+      ElementInit init;
+      init.position = shapes[c].centroid;
+      init.cell = c;
+      init.kind = ElementKind::Nucleus;
+      init.radius = r_nuc;
+      init.drag = sim.scenario().types[type].nucleus_drag * sim.scaled()[type].eta;
+      init.phi = 0.0;
+      const Slot n = e.add_element(init);
+      e.elements.start_ramp(n, PhiState::Polymerizing, 1.0, e.time(), ramp_);
+    }
+  }
+
+  void step(Simulation&) override {}
+
+  std::string save() const override { return done_ ? "1" : "0"; }
+  void load(std::string_view in) override { done_ = in == "1"; }
+
+  void observe(const Simulation& sim, Observation& o) const override {
+    const ElementStore& s = sim.engine().elements;
+    double n = 0;
+    for (Slot i = 0; i < s.slots(); ++i) n += s.alive(i) && s.kind[i] == ElementKind::Nucleus ? 1 : 0;
+    o.add_system("nuclei", n);
+  }
+
+ private:
+  double fraction_, ramp_, radius_;
+  bool done_ = false;
+};
+
+}  // namespace
+
+ProcessInfo membrane_process_info() {
+  ProcessInfo info;
+  info.name = "membrane";
+  info.doc = "Membrane detection (Sec. 2.2.4): 2D by the largest angular gap between same-cell neighbours within "
+             "R_2d (Fig. 6), 3D by neighbour counts within R_3d (Fig. 7); sets the membrane flag and an outward "
+             "normal of every element.";
+  KeySpec n_int = key_spec("n_int_threshold", ValueKind::Integer, "", "3D: membrane when N_int < this");
+  n_int.default_value = std::int64_t{17};
+  n_int.min = 0;
+  KeySpec n_ext = key_spec("n_ext_threshold", ValueKind::Integer, "", "3D: membrane when N_ext > this");
+  n_ext.default_value = std::int64_t{0};
+  n_ext.min = 0;
+  info.keys = {interval_key(),
+               number_key("radius_2d", "r_eq", 1.4, 0.0, 2.5, "R_2d, neighbourhood radius in 2D"),
+               number_key("beta_threshold", "degrees", 100.0, 0.0, 360.0, "beta_th, 2D: membrane when the largest "
+                          "angular gap exceeds this"),
+               number_key("radius_3d", "r_eq", 1.45, 0.0, 2.5, "R_3d, neighbourhood radius in 3D"),
+               n_int, n_ext,
+               number_key("normal_radius_3d", "r_eq", 2.0, 0.0, 2.5,
+                          "3D: the normal averages the directions to same-cell neighbours within this")};
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Membrane>(c, sim);
+  };
+  return info;
+}
+
+ProcessInfo density_process_info() {
+  ProcessInfo info;
+  info.name = "density";
+  info.doc = "Cytoskeleton density (Sec. 4.2): d_int and d_ext, the numbers of elements of the same and of other "
+             "cells within R_dens of every element (d = d_int + d_ext).";
+  info.keys = {interval_key(), number_key("radius", "r_eq", 1.5, 0.0, 2.5, "R_dens")};
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Density>(c, sim);
+  };
+  return info;
+}
+
+ProcessInfo polarity_process_info() {
+  ProcessInfo info;
+  info.name = "polarity";
+  info.doc = "Cell polarity (Sec. 2.2.2): the major axis of the ellipse (ellipsoid) with the cell's second "
+             "moments, its sign kept continuous, or an imposed direction with rotational noise; the polar "
+             "distance p = (y - c) . p of every element (Eq. 10).";
+  KeySpec mode = key_spec("mode", ValueKind::String, "", "shape: from the fitted ellipse; imposed: `direction`");
+  mode.choices = {"shape", "imposed"};
+  mode.default_value = std::string("shape");
+  KeySpec direction = key_spec("direction", ValueKind::Numbers, "", "imposed polarity (normalised)");
+  direction.default_value = std::vector<double>{1.0, 0.0, 0.0};
+  info.keys = {interval_key(), mode, direction,
+               number_key("rotational_diffusion", "rad^2/s", 0.0, 0.0, std::numeric_limits<double>::infinity(),
+                          "D_r of the imposed polarity: angle increments sqrt(2 D_r dt) per evaluation", false)};
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Polarity>(c, sim);
+  };
+  return info;
+}
+
+ProcessInfo nucleus_process_info() {
+  ProcessInfo info;
+  info.name = "nucleus";
+  info.doc = "Inserts a nucleus element (Eq. 15) into every cell without one when the first stage listing it "
+             "starts: the f N central elements are removed, the nucleus's phi ramps 0 -> 1 over T_p.";
+  KeySpec radius = key_spec("radius", ValueKind::Number, "m",
+                            "R_nuc (default: f^(1/d) R + r_eq/2, R from the cell's radius of gyration)");
+  radius.min = 0.0, radius.min_exclusive = true;
+  info.keys = {number_key("volume_fraction", "", 0.1, 0.0, 0.5, "f, fraction of the cell's volume (area in 2D)"),
+               number_key("ramp", "s", 100.0, 0.0, std::numeric_limits<double>::infinity(), "T_p of the nucleus's phi ramp", false), radius};
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Nucleus>(c, sim);
+  };
+  return info;
+}
+
+}  // namespace sempp
