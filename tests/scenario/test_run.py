@@ -109,7 +109,7 @@ class Outputs(Base):
             self.assertEqual(pd.GetNumberOfVerts(), pd.GetNumberOfPoints())
             self.assertAlmostEqual(pd.GetFieldData().GetArray("TimeValue").GetValue(0), t)
             names = {pd.GetPointData().GetArrayName(k) for k in range(pd.GetPointData().GetNumberOfArrays())}
-            self.assertTrue({"id", "cell", "type", "kind", "phi", "membrane"} <= names, names)
+            self.assertTrue({"id", "cell", "type", "kind", "phi", "radius"} <= names, names)
             ids = vtk_to_numpy(pd.GetPointData().GetArray("id"))
             self.assertEqual(len(set(ids.tolist())), len(ids))
 
@@ -167,6 +167,39 @@ class Outputs(Base):
         p = sempp("run", QUICK, "--out", d, *SHORT, "--set", "system.seed=9", "--resume", check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("cannot resume: the scenario", p.stderr)
+
+
+class Anatomy(Base):
+    def test_anatomy_fields_reach_frames_and_tables(self):
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+        d = self.out()
+        sempp("run", os.path.join(SOURCE, "scenarios", "cell_anatomy_3d.toml"), "--out", d,
+              "--set", "cell_types.cell.elements=150", "--set", "stages.grow.duration=3",
+              "--set", "stages.relax.duration=0.5", "--set", "stages.nucleus.duration=1",
+              "--set", "processes.nucleus.ramp=0.5", "--set", "stages.anatomy.duration=0.2",
+              "--set", "output.frame_interval=0.2")
+        header, rows = read_csv(os.path.join(d, "observables.csv"))
+        for c in ("nuclei", "membrane_fraction", "mean_density_int", "mean_density_ext", "mean_elongation"):
+            self.assertIn(c, header)
+        self.assertEqual(rows[-1]["nuclei"], 1)
+        self.assertEqual(rows[-1]["elements"], 150 - 15 + 1)  # 10 % removed, one nucleus
+        self.assertTrue(0.3 < rows[-1]["membrane_fraction"] < 1.0)
+        self.assertGreater(rows[-1]["mean_elongation"], 1.0)
+        cheader, crows = read_csv(os.path.join(d, "cells.csv"))
+        self.assertEqual(cheader[-5:], ["membrane", "px", "py", "pz", "elongation"])
+        self.assertAlmostEqual(crows[-1]["px"] ** 2 + crows[-1]["py"] ** 2 + crows[-1]["pz"] ** 2, 1.0)
+        frames = sorted(f for f in os.listdir(os.path.join(d, "frames")) if f.endswith(".vtp"))
+        r = vtk.vtkXMLPolyDataReader()
+        r.SetFileName(os.path.join(d, "frames", frames[-1]))
+        r.Update()
+        pd = r.GetOutput().GetPointData()
+        arrays = {pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())}
+        for name in ("membrane", "normal", "polar_distance", "density_int", "density_ext"):
+            self.assertIn(name, arrays)
+        self.assertEqual(arrays["normal"].shape[1], 3)
+        self.assertEqual(int(arrays["membrane"].sum()), int(crows[-1]["membrane"]))
+        self.assertEqual(int((arrays["kind"] == 1).sum()), 1)
 
 
 class StageSettings(Base):

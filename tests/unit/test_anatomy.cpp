@@ -9,6 +9,7 @@
 #include <set>
 
 #include "../support/cells.hpp"
+#include "../support/random_system.hpp"
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/sim/simulation.hpp"
@@ -22,6 +23,8 @@ cell::MembraneParams membrane_params(int dim, double r_eq) {
   cell::MembraneParams p;
   p.radius = {(dim == 2 ? 1.4 : 1.45) * r_eq};
   p.normal_radius = {2.0 * r_eq};
+  p.r_eq = {r_eq};
+  p.bulk_density = {cell::bulk_density_3d(r_eq)};
   p.beta_threshold = 100.0 * std::numbers::pi / 180.0;
   p.n_int_threshold = 17;
   p.n_ext_threshold = 0;
@@ -150,6 +153,7 @@ ClosedLayer check_closed(const Engine& e, double r_eq, double link) {
         }
       }
       if (exposed) ++out.exposed, out.exposed_missed += (s.flags[i] & flag::kMembrane) ? 0 : 1;
+
     }
     std::vector<Slot> ring;
     for (Slot i : members) {
@@ -310,9 +314,13 @@ TEST(Shape, PolarityKeepsItsSignWhileTheShapeTurns) {
     if (k > 0 && dot(raw, previous_raw) < 0) ++raw_flips;
     previous_raw = raw;
     const Vec3 next = cell::orient_like(raw, polarity);
-    if (k > 0) EXPECT_GT(dot(next, polarity), std::cos(6.0 * std::numbers::pi / 180.0)) << "step " << k;
+    if (k > 0) {
+      EXPECT_GT(dot(next, polarity), std::cos(6.0 * std::numbers::pi / 180.0)) << "step " << k;
+    }
     polarity = next;
-    if (k == 36) EXPECT_NEAR(polarity.x, -1.0, 1e-6);  // half a turn: it followed, not snapped back
+    if (k == 36) {
+      EXPECT_NEAR(polarity.x, -1.0, 1e-6);  // half a turn: it followed, not snapped back
+    }
   }
   EXPECT_NEAR(polarity.x, 1.0, 1e-6);  // a full turn
   EXPECT_GT(raw_flips, 0);               // the raw axis did flip: the test means something
@@ -350,7 +358,7 @@ StageDef stage(std::string name, double duration, std::vector<std::string> proce
 
 TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
   for (int dim : {2, 3}) {
-    Scenario sc = one_cell_scenario(dim, dim == 3 ? 600 : 300);
+    Scenario sc = one_cell_scenario(dim, dim == 3 ? 1000 : 300);
     sc.stages = {stage("relax", 2.0), stage("insert", 4.0, {"nucleus"}), stage("settle", 4.0)};
     sc.processes["nucleus"] = {{"volume_fraction", 0.1}, {"ramp", 3.0}};
     Simulation sim(sc);
@@ -364,7 +372,7 @@ TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
       if (s.alive(i)) (s.kind[i] == ElementKind::Nucleus ? nucleus = i : ++sce);
     ASSERT_NE(nucleus, kNoSlot);
     EXPECT_EQ(s.phi[nucleus], 1.0);
-    EXPECT_EQ(sce, static_cast<std::size_t>(std::llround(0.9 * (dim == 3 ? 600 : 300))));
+    EXPECT_EQ(sce, static_cast<std::size_t>(std::llround(0.9 * (dim == 3 ? 1000 : 300))));
     const double R = s.radius[nucleus];
     double closest = 1e300;
     std::vector<int> histogram(40, 0);  // bins of r_eq / 4 from the nucleus centre
@@ -387,5 +395,123 @@ TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
                 "nucleus at %.3f r_eq\n", dim, R / r_eq, closest / r_eq, peak_r / r_eq);
     EXPECT_GE(closest, R - 0.5 * r_eq) << dim << "D";
     EXPECT_NEAR(peak_r, R, 0.5 * r_eq) << dim << "D";
+    // The membrane with a nucleus inside: a closed outer layer, nothing deep flagged.
+    ElementStore& store = sim.engine().elements;
+    cell::detect_membrane(store, sim.engine().current_neighbor_list(), sim.engine().config().box,
+                          membrane_params(dim, r_eq));
+    const ClosedLayer m = check_closed(sim.engine(), r_eq, membrane_params(dim, r_eq).radius[0]);
+    std::printf("   membrane: %zu flagged deeper than 2 r_eq, %zu/%zu exposed elements missed\n", m.deep_flagged,
+                m.exposed_missed, m.exposed);
+    EXPECT_EQ(m.deep_flagged, 0u) << dim << "D";
+    // At most 5 %: the exposed-element test also catches the bottoms of pits in the surface left
+    // by removing the central elements (9 of 394 in 3D even without the nucleus's neighbour credit).
+    EXPECT_LE(m.exposed_missed * 20, m.exposed) << dim << "D";
+  }
+}
+
+TEST(Membrane, OwnNucleusIsNotABoundary) {
+  // A lattice ball (disc) with its central 10 % replaced by a nucleus: the elements around the
+  // nucleus stay interior, the outer layer is membrane.
+  for (int dim : {2, 3}) {
+    const int n = dim == 3 ? 3000 : 1000;
+    const double spacing = dim == 3 ? 0.917 : 0.98;
+    auto pts = close_packed_ball(dim, n, spacing);
+    double r_out = 0.0;
+    for (const Vec3& x : pts) r_out = std::max(r_out, norm(x));
+    const std::size_t removed = n / 10;
+    pts.erase(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(removed));  // nearest the centre first
+    const double r_hole = norm(pts.front());
+    auto e = static_cell(dim, pts, 1.0);
+    ElementInit nucleus;
+    nucleus.cell = 0;
+    nucleus.kind = ElementKind::Nucleus;
+    nucleus.radius = r_hole;  // element centres sit at R_nuc
+    nucleus.drag = 50.0;
+    e->add_element(nucleus);
+    const auto& list = e->current_neighbor_list();
+    cell::detect_membrane(e->elements, list, e->config().box, membrane_params(dim, 1.0));
+    const ElementStore& s = e->elements;
+    std::size_t around = 0, around_flagged = 0, outer = 0, outer_missed = 0;
+    for (Slot i = 0; i < s.slots(); ++i) {
+      if (s.kind[i] != ElementKind::Sce) continue;
+      const double r = norm(s.position[i]);
+      const bool flagged = s.flags[i] & flag::kMembrane;
+      if (r < r_hole + 1.0) ++around, around_flagged += flagged ? 1 : 0;
+      if (r > r_out - 0.5) ++outer, outer_missed += flagged ? 0 : 1;
+    }
+    std::printf("%dD: %zu/%zu elements around the nucleus flagged, %zu/%zu outer elements missed\n", dim,
+                around_flagged, around, outer_missed, outer);
+    EXPECT_GT(around, 20u);
+    EXPECT_EQ(around_flagged, 0u) << dim << "D";
+    EXPECT_EQ(outer_missed, 0u) << dim << "D";
+  }
+}
+
+TEST(Density, CountsEqualBruteForce) {
+  for (bool periodic : {false, true}) {
+    test_support::RandomSystemSpec spec;
+    spec.periodic = periodic;
+    spec.elements = 1500;
+    spec.density = 0.7;
+    spec.nuclei = 0;
+    Engine e(test_support::random_config(spec));
+    test_support::fill_random(e, spec);
+    const std::vector<double> radius = {1.5, 1.8};  // per type (r_eq = 1 and 1.2)
+    cell::count_density(e.elements, e.current_neighbor_list(), e.config().box, radius);
+    const ElementStore& s = e.elements;
+    std::size_t checked = 0;
+    for (Slot i = 0; i < s.slots(); ++i) {
+      if (!s.alive(i)) continue;
+      int d_int = 0, d_ext = 0;
+      for (Slot j = 0; j < s.slots(); ++j)
+        if (j != i && s.alive(j) && norm(e.config().box.minimum_image(s.position[j] - s.position[i])) < radius[s.type[i]])
+          (s.cell[j] == s.cell[i] ? d_int : d_ext)++;
+      EXPECT_EQ(s.density_int[i], d_int) << "slot " << i;
+      EXPECT_EQ(s.density_ext[i], d_ext) << "slot " << i;
+      checked += d_ext > 0 ? 1 : 0;
+    }
+    EXPECT_GT(checked, 100u);
+  }
+}
+
+TEST(Polarity, ImposedPolarityDiffusesRotationally) {
+  // <p(t) . p(0)> = exp(-(d - 1) D_r t) for rotational diffusion in d dimensions.
+  for (int dim : {2, 3}) {
+    Scenario sc;
+    sc.system.dimension = dim;
+    sc.system.box.dim = dim;
+    sc.system.noise.temperature = 0.0;
+    CellTypeDef t;
+    t.name = "cell";
+    t.elements = 1;
+    sc.types = {t};
+    LatticeDef l;
+    l.type = "cell";
+    l.kind = dim == 2 ? "square" : "cubic";
+    l.count = {20, 20, dim == 3 ? 2 : 1};
+    l.spacing = 100e-6;  // far beyond the cutoff
+    l.shape = CellShape::Element;
+    sc.lattices = {l};
+    sc.stages = {stage("turn", 0.5, {"polarity"})};
+    const double D_r = 1.0;
+    sc.processes["polarity"] = {{"mode", std::string("imposed")},
+                                {"direction", std::vector<double>{0.0, 1.0, 0.0}},
+                                {"rotational_diffusion", D_r},
+                                {"interval", 0.0}};
+    sc.output.frames = false;
+    Simulation sim(sc);
+    RunObserver quiet;
+    sim.run(quiet);
+    double mean = 0.0;
+    std::size_t n = 0;
+    for (const Cell& c : sim.engine().cells.rows) {
+      EXPECT_NEAR(norm(c.polarity), 1.0, 1e-9);
+      mean += c.polarity.y, ++n;
+    }
+    mean /= static_cast<double>(n);
+    const double expected = std::exp(-(dim - 1) * D_r * 0.5);
+    std::printf("%dD: <p(t).p(0)> = %.3f, expected %.3f (%zu cells)\n", dim, mean, expected, n);
+    EXPECT_EQ(n, dim == 3 ? 800u : 400u);
+    EXPECT_NEAR(mean, expected, 0.08) << dim << "D";  // about 3 standard errors
   }
 }

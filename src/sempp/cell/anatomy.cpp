@@ -29,11 +29,49 @@ std::pair<double, double> largest_gap(std::vector<double>& angles) {
   return {best, start + 0.5 * best};
 }
 
+// The nuclei of each cell, each as a ball that stands in for neighbours: radius
+// phi (R_nuc + r_eq/4), R_nuc being where the first layer of element centres settles (calibrated,
+// docs/model.md: with a nucleus in place of a lattice ball's central 10 %, no element around it
+// is flagged and the outer layer is complete).
+struct Core {
+  Vec3 centre;
+  double radius;
+};
+
+std::vector<std::vector<Core>> nuclei_by_cell(const ElementStore& s, const std::vector<double>& r_eq_of_type) {
+  std::vector<std::vector<Core>> out;
+  for (Slot i = 0; i < s.slots(); ++i) {
+    if (!s.alive(i) || s.kind[i] != ElementKind::Nucleus || s.phi[i] <= 0.0) continue;
+    if (out.size() <= s.cell[i]) out.resize(s.cell[i] + 1);
+    out[s.cell[i]].push_back({s.position[i], s.phi[i] * (s.radius[i] + 0.25 * r_eq_of_type[s.type[i]])});
+  }
+  return out;
+}
+
+// Volume of the intersection of spheres of radii a and b whose centres are d apart.
+double lens_volume(double a, double b, double d) {
+  if (d >= a + b) return 0.0;
+  if (d <= std::abs(a - b)) return 4.0 / 3.0 * std::numbers::pi * std::pow(std::min(a, b), 3);
+  return std::numbers::pi * (a + b - d) * (a + b - d) * (d * d + 2.0 * d * (a + b) - 3.0 * (a - b) * (a - b)) /
+         (12.0 * d);
+}
+
+// Half the angle under which, from an element, the part of a disc of radius rc at distance d that
+// lies within radius R of the element is seen (0 when out of reach).
+double covered_half_angle(double rc, double d, double R) {
+  if (d - rc >= R || d <= 0.0) return 0.0;
+  if (d <= rc) return std::numbers::pi;
+  const double tangent = std::sqrt(d * d - rc * rc);
+  if (tangent <= R) return std::asin(rc / d);
+  return std::acos(std::clamp((d * d + R * R - rc * rc) / (2.0 * d * R), -1.0, 1.0));
+}
+
 }  // namespace
 
 std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,
                             const MembraneParams& p) {
   const std::size_t n = s.slots();
+  const auto cores = nuclei_by_cell(s, p.r_eq);
   std::size_t membrane = 0;
 #pragma omp parallel for schedule(static) reduction(+ : membrane)
   for (std::size_t ii = 0; ii < n; ++ii) {
@@ -42,6 +80,7 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
       s.flags[i] &= ~flag::kMembrane;
       continue;
     }
+    const std::vector<Core>* own = s.cell[i] < cores.size() ? &cores[s.cell[i]] : nullptr;
     const double r2max = p.radius[s.type[i]] * p.radius[s.type[i]];
     const Slot* row = list.row(i);
     bool is_membrane = false;
@@ -55,6 +94,16 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
         const Vec3 d = separation(box, s.position[j], s.position[i]);
         if (norm2(d) < r2max) angles.push_back(std::atan2(d.y, d.x));
       }
+      // The own nucleus fills the directions it covers, as neighbours would (every 10 degrees).
+      if (own)
+        for (const Core& c : *own) {
+          const Vec3 d = separation(box, c.centre, s.position[i]);
+          const double half = covered_half_angle(c.radius, norm(d), std::sqrt(r2max));
+          if (half <= 0.0) continue;
+          const double centre = std::atan2(d.y, d.x), step = 10.0 * std::numbers::pi / 180.0;
+          for (double a = -half; a < half; a += step) angles.push_back(std::remainder(centre + a, 2.0 * std::numbers::pi));
+          angles.push_back(std::remainder(centre + half, 2.0 * std::numbers::pi));
+        }
       const auto [gap, bisector] = largest_gap(angles);
       is_membrane = gap > p.beta_threshold;
       normal = {std::cos(bisector), std::sin(bisector), 0.0};
@@ -75,7 +124,19 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
           ++n_ext;
         }
       }
-      is_membrane = n_int < p.n_int_threshold || n_ext > p.n_ext_threshold;
+      // The own nucleus counts for the neighbours whose place it takes: the bulk number density
+      // times the volume of the element's neighbourhood inside the nucleus core.
+      double virtual_int = 0.0;
+      if (own)
+        for (const Core& c : *own) {
+          const Vec3 d = separation(box, c.centre, s.position[i]);
+          const double dist = norm(d);
+          const double count =
+              p.bulk_density[s.type[i]] * lens_volume(std::sqrt(r2max), c.radius, dist);
+          virtual_int += count;
+          if (dist > 0.0) inward += (count / dist) * d;
+        }
+      is_membrane = n_int + virtual_int < p.n_int_threshold || n_ext > p.n_ext_threshold;
       const double len = norm(inward);
       normal = len > 0.0 ? (-1.0 / len) * inward : Vec3{};
     }

@@ -2,6 +2,7 @@
 // Cell anatomy from element positions (Milde et al. 2014, Sec. 2.2.2, 2.2.4, 4.2): membrane
 // detection, neighbour densities, shape fit and polarity. Pure functions over the element store
 // and the engine's neighbour lists; each costs one pass over the lists (or over the elements).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -18,13 +19,22 @@ namespace sempp::cell {
 // neighbours within R_3d; membrane when N_int < N_int^th or N_ext > N_ext^th; normal
 // -sum of the unit vectors to the same-cell neighbours within R_n (>= R_3d: a wider average
 // follows the cell's curvature rather than the facets of its local packing), normalised.
+// A cell's own nucleus is not a boundary: a ball of radius phi (R_nuc + r_eq/4) about it counts as
+// neighbours, in 2D as the angles it covers, in 3D as the bulk number density times the volume of
+// the element's R_3d sphere inside that ball.
 struct MembraneParams {
   std::vector<double> radius;  // R_2d or R_3d per cell type (m); at most the list's reach
   std::vector<double> normal_radius;  // 3D: neighbours averaged for the normal, per cell type (m)
   double beta_threshold = 0.0; // rad (2D)
   int n_int_threshold = 0;     // 3D
   int n_ext_threshold = 0;     // 3D
+  std::vector<double> r_eq;          // per cell type (m)
+  std::vector<double> bulk_density;  // 3D: elements per m^3 in a cell's interior, per cell type
 };
+
+// Number density inside a 3D cell: fcc at the law's bulk equilibrium spacing 0.917 r_eq
+// (rho = alpha = 2; docs/model.md), sqrt(2) / (0.917 r_eq)^3.
+inline double bulk_density_3d(double r_eq) { return std::sqrt(2.0) / std::pow(0.917 * r_eq, 3); }
 
 // Sets flag::kMembrane and `normal` of every live SCE; returns the number of membrane elements.
 std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,

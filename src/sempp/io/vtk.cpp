@@ -34,7 +34,8 @@ std::string vtp_frame(const Simulation& sim) {
   std::vector<std::uint32_t> cell;
   std::vector<std::uint16_t> type;
   std::vector<std::uint8_t> kind, membrane;
-  std::vector<double> phi, radius;
+  std::vector<double> phi, radius, normal, polar;
+  std::vector<std::uint16_t> density_int, density_ext;
   for (Slot i = 0; i < s.slots(); ++i) {
     if (!s.alive(i)) continue;
     const Vec3 x = box.wrap(s.position[i]);
@@ -46,6 +47,10 @@ std::string vtp_frame(const Simulation& sim) {
     membrane.push_back((s.flags[i] & flag::kMembrane) ? 1 : 0);
     phi.push_back(s.phi[i]);
     radius.push_back(s.radius[i]);
+    normal.insert(normal.end(), {s.normal[i].x, s.normal[i].y, s.normal[i].z});
+    polar.push_back(s.polar[i]);
+    density_int.push_back(s.density_int[i]);
+    density_ext.push_back(s.density_ext[i]);
   }
   const std::size_t n = id.size();
   std::vector<std::int64_t> connectivity(n), offsets(n);
@@ -59,7 +64,16 @@ std::string vtp_frame(const Simulation& sim) {
   a.array("UInt8", "kind", kind);
   a.array("Float64", "phi", phi);
   a.array("Float64", "radius", radius);
-  a.array("UInt8", "membrane", membrane);
+  // Anatomy fields only where a process computes them.
+  if (sim.has_process("membrane")) {
+    a.array("UInt8", "membrane", membrane);
+    a.array("Float64", "normal", normal, 3);
+  }
+  if (sim.has_process("polarity")) a.array("Float64", "polar_distance", polar);
+  if (sim.has_process("density")) {
+    a.array("UInt16", "density_int", density_int);
+    a.array("UInt16", "density_ext", density_ext);
+  }
   a.xml << "      </PointData>\n      <Points>\n";
   a.array("Float64", "Points", points, 3);
   a.xml << "      </Points>\n      <Verts>\n";

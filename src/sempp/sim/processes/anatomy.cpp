@@ -51,6 +51,10 @@ class Membrane final : public Process {
     params_.radius = radius_per_type(sim, r, two_d ? "processes.membrane.radius_2d" : "processes.membrane.radius_3d");
     params_.normal_radius =
         radius_per_type(sim, config_number(c, "normal_radius_3d", 2.0), "processes.membrane.normal_radius_3d");
+    for (const auto& t : sim.scaled()) {
+      params_.r_eq.push_back(t.r_eq);
+      params_.bulk_density.push_back(cell::bulk_density_3d(t.r_eq));
+    }
     params_.beta_threshold = config_number(c, "beta_threshold", 0.0) * std::numbers::pi / 180.0;
     params_.n_int_threshold = static_cast<int>(config_integer(c, "n_int_threshold", 0));
     params_.n_ext_threshold = static_cast<int>(config_integer(c, "n_ext_threshold", 0));
