@@ -5,6 +5,7 @@
 
 #include <utility>
 
+#include "sempp/cell/anatomy.hpp"
 #include "workloads.hpp"
 
 namespace {
@@ -26,6 +27,30 @@ void run_workload(benchmark::State& state, bool cells) {
   state.counters["rebuilds"] = static_cast<double>(engine->neighbor_list().builds() - builds);
 }
 
+// Cell anatomy passes on the Cells1000 workload, against one force evaluation of the same system.
+void run_anatomy(benchmark::State& state, int what) {
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  auto e = sempp::bench::fcc_workload(static_cast<int>(state.range(0)), true);
+  e->run(20);
+  const auto& list = e->current_neighbor_list();
+  sempp::cell::MembraneParams mp;
+  mp.radius = {1.45};
+  mp.normal_radius = {2.0};
+  mp.n_int_threshold = 17;
+  mp.n_ext_threshold = 0;
+  mp.r_eq = {1.0};
+  mp.bulk_density = {sempp::cell::bulk_density_3d(1.0)};
+  for (auto _ : state) {
+    switch (what) {
+      case 0: e->compute_forces(); break;
+      case 1: sempp::cell::detect_membrane(e->elements, list, e->config().box, mp); break;
+      case 2: sempp::cell::count_density(e->elements, list, e->config().box, {1.5}); break;
+      case 3: benchmark::DoNotOptimize(sempp::cell::fit_shapes(e->elements, e->cells.size(), e->config().box)); break;
+    }
+  }
+  state.counters["elements"] = static_cast<double>(e->elements.live());
+}
+
 void BM_OneCell(benchmark::State& state) { run_workload(state, false); }
 void BM_Cells1000(benchmark::State& state) { run_workload(state, true); }
 
@@ -43,6 +68,14 @@ void register_all() {
             ->Iterations(L <= 20 ? 300 : 100)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
+  const char* anatomy[] = {"Anatomy/Forces", "Anatomy/Membrane", "Anatomy/Density", "Anatomy/ShapeFit"};
+  for (int k = 0; k < 4; ++k)
+    for (int threads : {1, 2})
+      benchmark::RegisterBenchmark(anatomy[k], [k](benchmark::State& st) { run_anatomy(st, k); })
+          ->Args({20, threads})
+          ->ArgNames({"L", "threads"})
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
 }
 
 int main(int argc, char** argv) {

@@ -357,10 +357,11 @@ StageDef stage(std::string name, double duration, std::vector<std::string> proce
 }  // namespace
 
 TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
-  for (int dim : {2, 3}) {
+  for (auto [dim, fraction] : {std::pair{2, 0.05}, std::pair{2, 0.1}, std::pair{2, 0.2}, std::pair{3, 0.1},
+                                std::pair{3, 0.2}}) {
     Scenario sc = one_cell_scenario(dim, dim == 3 ? 1000 : 300);
     sc.stages = {stage("relax", 2.0), stage("insert", 4.0, {"nucleus"}), stage("settle", 4.0)};
-    sc.processes["nucleus"] = {{"volume_fraction", 0.1}, {"ramp", 3.0}};
+    sc.processes["nucleus"] = {{"volume_fraction", fraction}, {"ramp", 3.0}};
     Simulation sim(sc);
     RunObserver quiet;
     sim.run(quiet);
@@ -372,7 +373,7 @@ TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
       if (s.alive(i)) (s.kind[i] == ElementKind::Nucleus ? nucleus = i : ++sce);
     ASSERT_NE(nucleus, kNoSlot);
     EXPECT_EQ(s.phi[nucleus], 1.0);
-    EXPECT_EQ(sce, static_cast<std::size_t>(std::llround(0.9 * (dim == 3 ? 1000 : 300))));
+    EXPECT_EQ(sce, static_cast<std::size_t>(std::llround((1.0 - fraction) * (dim == 3 ? 1000 : 300))));
     const double R = s.radius[nucleus];
     double closest = 1e300;
     std::vector<int> histogram(40, 0);  // bins of r_eq / 4 from the nucleus centre
@@ -391,8 +392,8 @@ TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
     std::size_t peak = 0;
     while (peak + 1 < density.size() && (density[peak] == 0.0 || density[peak + 1] > density[peak])) ++peak;
     const double peak_r = (static_cast<double>(peak) + 0.5) * 0.25 * r_eq;
-    std::printf("%dD: R_nuc = %.3f r_eq, closest element %.3f r_eq, first peak of the element density about the "
-                "nucleus at %.3f r_eq\n", dim, R / r_eq, closest / r_eq, peak_r / r_eq);
+    std::printf("%dD f = %.2f: R_nuc = %.3f r_eq, closest element %.3f r_eq, first peak of the element density "
+                "about the nucleus at %.3f r_eq\n", dim, fraction, R / r_eq, closest / r_eq, peak_r / r_eq);
     EXPECT_GE(closest, R - 0.5 * r_eq) << dim << "D";
     EXPECT_NEAR(peak_r, R, 0.5 * r_eq) << dim << "D";
     // The membrane with a nucleus inside: a closed outer layer, nothing deep flagged.

@@ -29,6 +29,35 @@ std::pair<double, double> largest_gap(std::vector<double>& angles) {
   return {best, start + 0.5 * best};
 }
 
+// Position and liveness of every slot, packed for the neighbour visits.
+struct Site {
+  double x, y, z, alive;
+};
+
+std::vector<Site> pack_sites(const ElementStore& s) {
+  std::vector<Site> out(s.slots());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < s.slots(); ++i)
+    out[i] = {s.position[i].x, s.position[i].y, s.position[i].z, s.alive(static_cast<Slot>(i)) ? 1.0 : 0.0};
+  return out;
+}
+
+// Calls f(j, d = y_j - y_i, r^2, same_cell) for the live SCE neighbours j of i with r^2 < r2max.
+// Whether j belongs to i's cell is read from the list's law index (intra laws come first).
+template <class F>
+void visit_neighbors(const std::vector<Site>& sites, const neighbors::VerletList& list, const MinimumImage& image,
+                     int types, Slot i, double r2max, F&& f) {
+  const Site& si = sites[i];
+  const Slot* row = list.row(i);
+  const std::uint8_t* law = list.law_row(i);
+  for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+    const Site& sj = sites[row[k]];
+    const Vec3 d = image({sj.x - si.x, sj.y - si.y, sj.z - si.z});
+    const double r2 = norm2(d);
+    if (r2 < r2max && sj.alive != 0.0) f(row[k], d, r2, law[k] < types);
+  }
+}
+
 // The nuclei of each cell, each as a ball that stands in for neighbours: radius
 // phi (R_nuc + r_eq/4), R_nuc being where the first layer of element centres settles (calibrated,
 // docs/model.md: with a nucleus in place of a lattice ball's central 10 %, no element around it
@@ -72,6 +101,9 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
                             const MembraneParams& p) {
   const std::size_t n = s.slots();
   const auto cores = nuclei_by_cell(s, p.r_eq);
+  const auto sites = pack_sites(s);
+  const MinimumImage image(box);
+  const int types = static_cast<int>(p.radius.size());
   std::size_t membrane = 0;
 #pragma omp parallel for schedule(static) reduction(+ : membrane)
   for (std::size_t ii = 0; ii < n; ++ii) {
@@ -82,22 +114,18 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
     }
     const std::vector<Core>* own = s.cell[i] < cores.size() ? &cores[s.cell[i]] : nullptr;
     const double r2max = p.radius[s.type[i]] * p.radius[s.type[i]];
-    const Slot* row = list.row(i);
     bool is_membrane = false;
     Vec3 normal{};
     if (box.dim == 2) {
       thread_local std::vector<double> angles;
       angles.clear();
-      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
-        const Slot j = row[k];
-        if (s.cell[j] != s.cell[i] || !is_sce(s, j)) continue;
-        const Vec3 d = separation(box, s.position[j], s.position[i]);
-        if (norm2(d) < r2max) angles.push_back(std::atan2(d.y, d.x));
-      }
+      visit_neighbors(sites, list, image, types, i, r2max, [&](Slot, const Vec3& d, double, bool same) {
+        if (same) angles.push_back(std::atan2(d.y, d.x));
+      });
       // The own nucleus fills the directions it covers, as neighbours would (every 10 degrees).
       if (own)
         for (const Core& c : *own) {
-          const Vec3 d = separation(box, c.centre, s.position[i]);
+          const Vec3 d = image(c.centre - s.position[i]);
           const double half = covered_half_angle(c.radius, norm(d), std::sqrt(r2max));
           if (half <= 0.0) continue;
           const double centre = std::atan2(d.y, d.x), step = 10.0 * std::numbers::pi / 180.0;
@@ -108,37 +136,41 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
       is_membrane = gap > p.beta_threshold;
       normal = {std::cos(bisector), std::sin(bisector), 0.0};
     } else {
-      int n_int = 0, n_ext = 0;
-      Vec3 inward{};
-      const double rn2 = p.normal_radius[s.type[i]] * p.normal_radius[s.type[i]];
-      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
-        const Slot j = row[k];
-        if (!is_sce(s, j)) continue;
-        const Vec3 d = separation(box, s.position[j], s.position[i]);
-        const double r2 = norm2(d);
-        if (s.cell[j] == s.cell[i] && r2 < rn2 && r2 > 0.0) inward += (1.0 / std::sqrt(r2)) * d;
-        if (r2 >= r2max) continue;
-        if (s.cell[j] == s.cell[i]) {
-          ++n_int;
-        } else {
-          ++n_ext;
-        }
-      }
-      // The own nucleus counts for the neighbours whose place it takes: the bulk number density
-      // times the volume of the element's neighbourhood inside the nucleus core.
+      // The own nucleus counts for the neighbours whose place it takes (the bulk number density
+      // times the volume of the element's neighbourhood inside the nucleus ball) -- when the
+      // element's neighbours lie on its far side, i.e. when the nucleus, not the outside, is what
+      // it borders. An outer-surface element of a thin shell gets no credit.
       double virtual_int = 0.0;
+      Vec3 inward{}, toward_nucleus{};
       if (own)
         for (const Core& c : *own) {
-          const Vec3 d = separation(box, c.centre, s.position[i]);
+          const Vec3 d = image(c.centre - s.position[i]);
           const double dist = norm(d);
-          const double count =
-              p.bulk_density[s.type[i]] * lens_volume(std::sqrt(r2max), c.radius, dist);
+          const double count = p.bulk_density[s.type[i]] * lens_volume(std::sqrt(r2max), c.radius, dist);
+          if (count <= 0.0 || dist <= 0.0) continue;
           virtual_int += count;
-          if (dist > 0.0) inward += (count / dist) * d;
+          inward += (count / dist) * d;
+          toward_nucleus += (count / dist) * d;
         }
+      int n_int = 0, n_ext = 0;
+      Vec3 neighbours{};  // sum of unit vectors to the same-cell neighbours within R_3d
+      visit_neighbors(sites, list, image, types, i, r2max, [&](Slot, const Vec3& d, double r2, bool same) {
+        (same ? n_int : n_ext) += 1;
+        if (same && virtual_int > 0.0 && r2 > 0.0) neighbours += (1.0 / std::sqrt(r2)) * d;
+      });
+      if (virtual_int > 0.0 && dot(neighbours, toward_nucleus) > 0.0) {
+        virtual_int = 0.0;  // the neighbours are on the nucleus's side: this element borders the outside
+        inward = Vec3{};
+      }
       is_membrane = n_int + virtual_int < p.n_int_threshold || n_ext > p.n_ext_threshold;
+      if (is_membrane) {  // the normal, of membrane elements only (0 inside)
+        const double rn = p.normal_radius[s.type[i]];
+        visit_neighbors(sites, list, image, types, i, rn * rn, [&](Slot, const Vec3& d, double r2, bool same) {
+          if (same && r2 > 0.0) inward += (1.0 / std::sqrt(r2)) * d;
+        });
+      }
       const double len = norm(inward);
-      normal = len > 0.0 ? (-1.0 / len) * inward : Vec3{};
+      normal = is_membrane && len > 0.0 ? (-1.0 / len) * inward : Vec3{};
     }
     s.normal[i] = normal;
     if (is_membrane) s.flags[i] |= flag::kMembrane;
@@ -151,19 +183,16 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
 void count_density(ElementStore& s, const neighbors::VerletList& list, const Box& box,
                    const std::vector<double>& radius) {
   const std::size_t n = s.slots();
+  const auto sites = pack_sites(s);
+  const MinimumImage image(box);
+  const int types = static_cast<int>(radius.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
     std::uint32_t d_int = 0, d_ext = 0;
-    if (is_sce(s, i)) {
-      const double r2max = radius[s.type[i]] * radius[s.type[i]];
-      const Slot* row = list.row(i);
-      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
-        const Slot j = row[k];
-        if (!is_sce(s, j) || norm2(separation(box, s.position[j], s.position[i])) >= r2max) continue;
-        (s.cell[j] == s.cell[i] ? d_int : d_ext) += 1;
-      }
-    }
+    if (is_sce(s, i))
+      visit_neighbors(sites, list, image, types, i, radius[s.type[i]] * radius[s.type[i]],
+                      [&](Slot, const Vec3&, double, bool same) { (same ? d_int : d_ext) += 1; });
     s.density_int[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d_int, 65535));
     s.density_ext[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d_ext, 65535));
   }

@@ -21,7 +21,8 @@ namespace sempp::cell {
 // follows the cell's curvature rather than the facets of its local packing), normalised.
 // A cell's own nucleus is not a boundary: a ball of radius phi (R_nuc + r_eq/4) about it counts as
 // neighbours, in 2D as the angles it covers, in 3D as the bulk number density times the volume of
-// the element's R_3d sphere inside that ball.
+// the element's R_3d sphere inside that ball, credited when the element's neighbours lie on the side
+// away from the nucleus (an element of the outer surface keeps its membrane flag in a thin shell).
 struct MembraneParams {
   std::vector<double> radius;  // R_2d or R_3d per cell type (m); at most the list's reach
   std::vector<double> normal_radius;  // 3D: neighbours averaged for the normal, per cell type (m)
@@ -36,7 +37,8 @@ struct MembraneParams {
 // (rho = alpha = 2; docs/model.md), sqrt(2) / (0.917 r_eq)^3.
 inline double bulk_density_3d(double r_eq) { return std::sqrt(2.0) / std::pow(0.917 * r_eq, 3); }
 
-// Sets flag::kMembrane and `normal` of every live SCE; returns the number of membrane elements.
+// Sets flag::kMembrane and `normal` of every live SCE (in 3D the normal of interior elements is 0);
+// returns the number of membrane elements.
 std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,
                             const MembraneParams& p);
 

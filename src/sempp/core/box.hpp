@@ -40,4 +40,21 @@ struct Box {
   }
 };
 
+// Branch-free minimum image for hot loops: d - L round(d / L) per axis, with L = 0 on open axes
+// (and on z in 2D, where z is zeroed). Same result as Box::minimum_image.
+struct MinimumImage {
+  double L[3] = {0, 0, 0}, inv_L[3] = {0, 0, 0};
+  bool planar = false;
+
+  explicit MinimumImage(const Box& box) : planar(box.dim == 2) {
+    for (int a = 0; a < box.dim; ++a)
+      if (box.periodic(a)) L[a] = box.length(a), inv_L[a] = 1.0 / box.length(a);
+  }
+  Vec3 operator()(Vec3 d) const {
+    for (int a = 0; a < 3; ++a) d[a] -= L[a] * std::nearbyint(d[a] * inv_L[a]);
+    if (planar) d.z = 0.0;
+    return d;
+  }
+};
+
 }  // namespace sempp
