@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   sempp::cli::add_run_command(app);
   sempp::cli::add_check_command(app);
   sempp::cli::add_schema_command(app);
+  sempp::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

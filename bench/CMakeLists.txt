@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE sempp benchmark::benchmark)
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE sempp_viz benchmark::benchmark)

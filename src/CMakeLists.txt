@@ -31,8 +31,13 @@ add_library(sempp_io
   sempp/io/vtk.cpp
   sempp/io/checkpoint.cpp
   sempp/io/run.cpp
+  sempp/io/frame_reader.cpp
 )
 target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLIB nlohmann_json::nlohmann_json)
 
 # Eigen's AVX-512 code trips a false -Wmaybe-uninitialized in GCC 12's intrinsic headers.
 set_source_files_properties(sempp/cell/anatomy.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+# PNG snapshots of frames (Cairo).
+add_library(sempp_viz sempp/viz/render.cpp)
+target_link_libraries(sempp_viz PUBLIC sempp_io PRIVATE PkgConfig::CAIRO)

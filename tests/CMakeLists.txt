@@ -36,3 +36,5 @@ add_test(NAME scenario_runs COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}
                                     $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
 sempp_test(test_anatomy unit/test_anatomy.cpp)
+sempp_test(test_render unit/test_render.cpp)
+target_link_libraries(test_render PRIVATE sempp_viz PkgConfig::CAIRO)
