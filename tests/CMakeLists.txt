@@ -38,3 +38,8 @@ set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_P
 sempp_test(test_anatomy unit/test_anatomy.cpp)
 sempp_test(test_render unit/test_render.cpp)
 target_link_libraries(test_render PRIVATE sempp_viz PkgConfig::CAIRO)
+
+# Figure scripts and plots: PNGs plus the plotted series, compared with the runs' own output.
+add_test(NAME figures COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_figures.py
+                              $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(figures PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

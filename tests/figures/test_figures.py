@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""Figure scripts: each writes its PNG and the CSV of the series it plotted; the CSV must equal the
+run's own output (`sempp forces` tables, observables.csv, cells.csv).
+
+usage: test_figures.py SEMPP_BINARY SOURCE_DIR
+"""
+import csv
+import io
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SEMPP = SOURCE = None
+PYTHON = sys.executable
+
+
+def read_csv(path):
+    with open(path) as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], rows[1:]
+
+
+def is_png(path):
+    with open(path, "rb") as fh:
+        return fh.read(8) == b"\x89PNG\r\n\x1a\n" and os.path.getsize(path) > 5000
+
+
+class ForceCurves(unittest.TestCase):
+    def test_figures_3_5_8_plot_exactly_the_force_tables(self):
+        out = tempfile.mkdtemp()
+        try:
+            subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "figures", "force_curves.py"), "--sempp", SEMPP,
+                            "--out", out], check=True, capture_output=True)
+            cases = {
+                "fig3_alpha": {f"alpha={a}": ["--law", "m", "--alpha", str(a), "--from", "0", "--to", "2.5",
+                                              "--points", "251"] for a in range(1, 7)},
+                "fig5_phi": {f"{law} phi={p}": ["--law", law, "--phi", p, "--from", "0", "--to", "2.5", "--points", "251"]
+                             for law in ("p1", "p2") for p in ("1", "0.5", "0.1")},
+                "fig8_nucleus": {f"nucleus phi={p}": ["--law", "nucleus", "--phi", p, "--rnuc", "2.5", "--rmin", "0.5",
+                                                      "--from", "0", "--to", "4", "--points", "401"]
+                                 for p in ("1", "0.7", "0.4")},
+            }
+            for name, curves in cases.items():
+                self.assertTrue(is_png(os.path.join(out, name + ".png")), name)
+                header, rows = read_csv(os.path.join(out, name + ".csv"))
+                for curve, args in curves.items():
+                    table = subprocess.run([SEMPP, "forces", *args], check=True, text=True, capture_output=True).stdout
+                    expected = [line.split(",")[1] for line in table.strip().splitlines()[1:]]
+                    k = header.index(curve)
+                    self.assertEqual([r[k] for r in rows], expected, f"{name}: {curve}")
+        finally:
+            shutil.rmtree(out, ignore_errors=True)
+
+
+class Plot(unittest.TestCase):
+    SHORT = ["--set", "stages.grow.duration=1", "--set", "stages.adhere.duration=0.5",
+             "--set", "output.observable_interval=0.1"]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        cls.runs = []
+        for seed in (1, 2, 3):
+            d = os.path.join(cls.tmp, f"run{seed}")
+            subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "quickstart.toml"), "--out", d,
+                            "--seed", str(seed), *cls.SHORT], check=True, capture_output=True)
+            cls.runs.append(d)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def plot(self, *args):
+        p = subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "plot.py"), *args], text=True, capture_output=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return p.stdout.strip()
+
+    def test_one_run_plots_its_observables(self):
+        png = self.plot(self.runs[0], "--y", "elements,mean_rg")
+        self.assertTrue(is_png(png))
+        header, rows = read_csv(os.path.splitext(png)[0] + ".csv")
+        oh, orows = read_csv(os.path.join(self.runs[0], "observables.csv"))
+        self.assertEqual(header, ["time", "elements", "mean_rg"])
+        for name in header:
+            self.assertEqual([float(r[header.index(name)]) for r in rows], [float(r[oh.index(name)]) for r in orows])
+
+    def test_ensemble_mean_and_standard_deviation(self):
+        png = self.plot(*self.runs, "--y", "mean_rg", "--out", os.path.join(self.tmp, "ensemble.png"))
+        self.assertTrue(is_png(png))
+        header, rows = read_csv(os.path.join(self.tmp, "ensemble.csv"))
+        self.assertEqual(header, ["time", "mean_rg_mean", "mean_rg_sd"])
+        per_run = []
+        for r in self.runs:
+            oh, orows = read_csv(os.path.join(r, "observables.csv"))
+            per_run.append([float(x[oh.index("mean_rg")]) for x in orows])
+        for i, row in enumerate(rows):
+            values = [run[i] for run in per_run]
+            self.assertAlmostEqual(float(row[1]), statistics.mean(values), delta=1e-12 * abs(statistics.mean(values)) + 1e-30)
+            self.assertAlmostEqual(float(row[2]), statistics.stdev(values), delta=1e-9 * statistics.mean(values))
+        self.assertGreater(max(float(r[2]) for r in rows), 0.0)  # the seeds differ
+
+    def test_cells_column_one_line_per_cell(self):
+        png = self.plot(self.runs[0], "--cells", "rg")
+        self.assertTrue(is_png(png))
+        header, rows = read_csv(os.path.splitext(png)[0] + ".csv")
+        ch, crows = read_csv(os.path.join(self.runs[0], "cells.csv"))
+        self.assertEqual(header, ["time", "cell", "rg"])
+        self.assertEqual([[float(v) for v in r] for r in rows],
+                         [[float(r[ch.index(c)]) for c in header] for r in crows])
+
+    def test_bad_column_is_named(self):
+        p = subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "plot.py"), self.runs[0], "--y", "nope"],
+                           text=True, capture_output=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn('no column "nope"', p.stderr)
+
+
+class Render(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "quickstart.toml"), "--out", cls.run_dir,
+                        *Plot.SHORT, "--set", "output.frame_interval=0.5"], check=True, capture_output=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def render(self, *args, ok=True):
+        p = subprocess.run([SEMPP, "render", self.run_dir, *args], text=True, capture_output=True)
+        self.assertEqual(p.returncode == 0, ok, p.stderr)
+        return p
+
+    def png_size(self, path):
+        with open(path, "rb") as fh:
+            head = fh.read(24)
+        return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+    def test_one_frame_of_the_requested_size(self):
+        out = os.path.join(self.tmp, "one.png")
+        self.render("--frame", "0", "--size", "320x240", "--out", out)
+        self.assertTrue(os.path.exists(out))
+        self.assertEqual(self.png_size(out), (320, 240))
+        self.render("--color", "phi", "--out", out)  # the last frame by default
+        self.assertEqual(self.png_size(out), (1024, 1024))
+
+    def test_all_frames_numbered(self):
+        d = os.path.join(self.tmp, "all")
+        p = self.render("--all", "--size", "200x200", "--out", d)
+        frames = sorted(f for f in os.listdir(d) if f.endswith(".png"))
+        self.assertEqual(frames, [f"frame_{k:06d}.png" for k in range(4)])  # t = 0, 0.5, 1, 1.5
+        self.assertIn("4 frames", p.stdout)
+        if shutil.which("ffmpeg"):
+            self.assertTrue(os.path.getsize(os.path.join(d, "movie.mp4")) > 0)
+
+    def test_bad_requests_are_explained(self):
+        self.assertIn("needs the polarity process", self.render("--color", "polarity", ok=False).stderr)
+        self.assertIn("--size expects WIDTHxHEIGHT", self.render("--size", "big", ok=False).stderr)
+        self.assertIn("--frame must be in [0, 3]", self.render("--frame", "9", ok=False).stderr)
+        p = subprocess.run([SEMPP, "render", self.tmp], text=True, capture_output=True)
+        self.assertIn("holds no frames", p.stderr)
+
+
+if __name__ == "__main__":
+    SEMPP, SOURCE = sys.argv[1], sys.argv[2]
+    unittest.main(argv=[sys.argv[0]], verbosity=2)
