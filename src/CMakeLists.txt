@@ -9,6 +9,7 @@ add_library(sempp
   sempp/neighbors/verlet_list.cpp
   sempp/integrate/brownian.cpp
   sempp/cell/anatomy.cpp
+  sempp/cell/remodeling.cpp
   sempp/sim/engine.cpp
   sempp/sim/initial_state.cpp
   sempp/sim/schema.cpp
@@ -16,6 +17,7 @@ add_library(sempp
   sempp/sim/process.cpp
   sempp/sim/processes/growth.cpp
   sempp/sim/processes/anatomy.cpp
+  sempp/sim/processes/remodeling.cpp
   sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

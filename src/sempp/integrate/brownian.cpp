@@ -6,12 +6,13 @@
 
 namespace sempp {
 
-Slot brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
-                   const std::vector<double>& sce_drag, const StepInfo& info) {
+StepResult brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
+                         const std::vector<double>& sce_drag, const StepInfo& info) {
   const std::size_t n = s.slots();
   const int dim = box.dim;
   Slot bad = kNoSlot;
-#pragma omp parallel for schedule(static) reduction(min : bad)
+  double max2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(min : bad) reduction(max : max2)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
     if ((s.flags[i] & (flag::kDead | flag::kFrozen)) != 0) continue;
@@ -25,12 +26,14 @@ Slot brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& b
       for (int a = 0; a < dim; ++a) dx[a] += amp * xi[a];
     }
     const Vec3 next = s.position[i] + dx;
-    if (is_finite(next))
+    if (is_finite(next)) {
       s.position[i] = next;
-    else
+      max2 = std::max(max2, norm2(dx));
+    } else {
       bad = std::min(bad, i);  // keeps its last position for the report
+    }
   }
-  return bad;
+  return {bad, std::sqrt(max2)};
 }
 
 }  // namespace sempp

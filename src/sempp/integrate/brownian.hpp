@@ -27,10 +27,14 @@ struct StepInfo {
   double dt = 0.0;  // s
 };
 
+struct StepResult {
+  Slot bad = kNoSlot;         // first slot whose new position would not be finite (it keeps its old one)
+  double max_displacement = 0;  // largest |y(t + dt) - y(t)| of any element (m)
+};
+
 // Advances the positions of all live, non-frozen elements. sce_drag[type] is eta of an SCE of
-// that type (used to scale a fixed D). An element whose new position would not be finite keeps its
-// old one; the first such slot is returned (kNoSlot if none).
-Slot brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
-                   const std::vector<double>& sce_drag, const StepInfo& info);
+// that type (used to scale a fixed D).
+StepResult brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
+                         const std::vector<double>& sce_drag, const StepInfo& info);
 
 }  // namespace sempp

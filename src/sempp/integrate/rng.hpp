@@ -15,6 +15,7 @@ enum class Stream : std::uint64_t {
   Growth = 1,         // per cell: which element duplicates (growth from one element)
   Initialization = 2, // per element or cell: jitter of generated initial states
   Polarity = 3,       // per cell: rotational noise of an imposed polarity
+  Remodeling = 4,     // per cell: which elements a migration or remodeling event picks
 };
 
 struct Key {

@@ -277,7 +277,7 @@ void run_scenario(const RunOptions& options) {
   const std::unique_ptr<Simulation> simulation = make_simulation(loaded, options.scenario_path);
   Simulation& sim = *simulation;
   if (resume) sim.load_state(resume->state);
-  sim.engine().compute_forces();  // builds the lists: a box too small for the cutoff is reported now
+  sim.check_start();  // the lists (box size) and the first stage's walls, before any output exists
   prepare_directory(dir, options.resume, options.force);
 
   RunOutput out(dir, loaded, options, resume ? &*resume : nullptr);

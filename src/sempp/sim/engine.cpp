@@ -153,8 +153,10 @@ void Engine::step() {
   elements.advance_ramps(time(), killed_);
   for (Slot s : killed_) --cells[elements.cell[s]].elements;
   compute_forces();
-  const Slot bad = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,
-                                 {config_.seed, step_, config_.dt});
+  const StepResult moved = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,
+                                         {config_.seed, step_, config_.dt});
+  last_max_displacement_ = moved.max_displacement;
+  const Slot bad = moved.bad;
   if (bad != kNoSlot) {
     // An element that already had a non-finite position (corrupted input) spreads NaN forces to its
     // neighbours: name it rather than the first neighbour.

@@ -72,6 +72,8 @@ class Engine {
   double stable_time_step();  // see forces.hpp
 
   const neighbors::VerletList& neighbor_list() const { return list_; }
+  // Largest displacement of any element in the last step (m).
+  double last_max_displacement() const { return last_max_displacement_; }
   // The lists, valid for the current positions (rebuilt first if needed): for processes that
   // visit neighbours.
   const neighbors::VerletList& current_neighbor_list() {
@@ -100,6 +102,7 @@ class Engine {
   std::uint64_t step_ = 0, step_origin_ = 0;
   double time_origin_ = 0.0;
   bool rebuild_requested_ = true;
+  double last_max_displacement_ = 0.0;
 };
 
 }  // namespace sempp

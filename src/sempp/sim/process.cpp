@@ -2,6 +2,7 @@
 
 #include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/processes/growth.hpp"
+#include "sempp/sim/processes/remodeling.hpp"
 
 namespace sempp {
 
@@ -12,6 +13,9 @@ const std::vector<ProcessInfo>& process_registry() {
       membrane_process_info(),
       density_process_info(),
       polarity_process_info(),
+      migration_process_info(),
+      remodeling_process_info(),
+      cell_pair_process_info(),
   };
   return registry;
 }

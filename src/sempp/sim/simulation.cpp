@@ -169,6 +169,16 @@ void Simulation::apply_stage_settings() {
   for (const WallDef& w : scenario_.walls)
     if (!st.walls || std::find(st.walls->begin(), st.walls->end(), w.name) != st.walls->end())
       walls.push_back(wall_of(w, scenario_, scaled_));
+  // An element on the wrong side of a wall would be shot back with an enormous force.
+  for (const Wall& w : walls) {
+    std::size_t behind = 0;
+    for (Slot i = 0; i < e.elements.slots(); ++i)
+      behind += e.elements.alive(i) && e.elements.kind[i] == ElementKind::Sce && w.distance(e.elements.position[i]) <= 0.0;
+    if (behind > 0)
+      throw InputError("walls." + w.name + ": " + std::to_string(behind) + " elements are on the wrong side of the wall (" +
+                       "xyz"[w.axis] + (w.side > 0 ? " < " : " > ") + format_double(w.position) +
+                       " m) when stage \"" + st.name + "\" starts; move the cells or the wall");
+  }
   e.walls() = walls;
   const bool overridden = st.noise.temperature || st.noise.diffusion;
   e.noise() = noise_of(overridden ? st.noise : scenario_.system.noise);
@@ -273,6 +283,12 @@ Observation Simulation::observe() const {
               {"mean_rg", rg_cells ? rg_sum / static_cast<double>(rg_cells) : 0.0}};
   for (const auto& p : processes_) p->observe(*this, o);
   return o;
+}
+
+void Simulation::check_start() {
+  if (finished()) return;
+  apply_stage_settings();
+  engine_->compute_forces();
 }
 
 bool Simulation::has_process(const std::string& name) const {

@@ -80,6 +80,10 @@ class Simulation {
 
   Observation observe() const;
 
+  // Checks what would fail at the first step (box too small for the cutoff, elements behind a wall
+  // of the current stage) so that it is reported as bad input before a run starts.
+  void check_start();
+
   // Complete state (engine, clock, stage position, processes) as bytes; load_state restores it.
   std::string save_state() const;
   void load_state(std::string_view bytes);

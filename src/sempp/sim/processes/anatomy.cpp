@@ -120,6 +120,13 @@ class Polarity final : public Process {
     require(norm(direction_) > 0.0, "processes.polarity.direction", "a non-zero vector", 0.0);
     direction_ *= 1.0 / norm(direction_);
     rotational_diffusion_ = config_number(c, "rotational_diffusion", 0.0);
+    const auto it = c.find("in_plane");
+    in_plane_ = it != c.end() && std::get<bool>(it->second);
+    if (in_plane_) {
+      direction_.z = 0.0;
+      require(norm(direction_) > 0.0, "processes.polarity.direction", "not along z when in_plane = true", 0.0);
+      direction_ *= 1.0 / norm(direction_);
+    }
   }
 
   void step(Simulation& sim) override {
@@ -134,7 +141,7 @@ class Polarity final : public Process {
       cell.elongation = shapes[c].elongation;
       if (imposed_) {
         if (norm2(cell.polarity) == 0.0) cell.polarity = direction_;
-        if (rotational_diffusion_ > 0.0) cell.polarity = rotate(cell.polarity, sim, c, dt_eval, box.dim);
+        if (rotational_diffusion_ > 0.0) cell.polarity = rotate(cell.polarity, sim, c, dt_eval, in_plane_ ? 2 : box.dim);
       } else if (shapes[c].elements >= 2) {
         cell.polarity = cell::orient_like(shapes[c].major, cell.polarity);
       }
@@ -174,6 +181,7 @@ class Polarity final : public Process {
   bool imposed_ = false;
   Vec3 direction_{1, 0, 0};
   double rotational_diffusion_ = 0.0;
+  bool in_plane_ = false;  // 3D: keep the polarity in the x-y plane (a cell on a substrate at z = const)
 };
 
 // ---------------------------------------------------------------- nucleus
@@ -300,10 +308,14 @@ ProcessInfo polarity_process_info() {
   mode.choices = {"shape", "imposed"};
   mode.default_value = std::string("shape");
   KeySpec direction = key_spec("direction", ValueKind::Numbers, "", "imposed polarity (normalised)");
+  KeySpec in_plane = key_spec("in_plane", ValueKind::Boolean, "",
+                              "3D: the imposed polarity stays in the x-y plane (rotates about z), for a substrate");
+  in_plane.default_value = false;
   direction.default_value = std::vector<double>{1.0, 0.0, 0.0};
   info.keys = {interval_key(), mode, direction,
                number_key("rotational_diffusion", "rad^2/s", 0.0, 0.0, std::numeric_limits<double>::infinity(),
-                          "D_r of the imposed polarity: angle increments sqrt(2 D_r dt) per evaluation", false)};
+                          "D_r of the imposed polarity: angle increments sqrt(2 D_r dt) per evaluation", false),
+               in_plane};
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Polarity>(c, sim);
   };

@@ -1,0 +1,25 @@
+#pragma once
+// Cytoskeleton remodeling (Milde et al. 2014, Sec. 2.2.3, 4.2): where to polymerize and where to
+// depolymerize. Pure selection rules; the processes (sim/processes/remodeling.cpp) apply them.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sempp/core/ids.hpp"
+
+namespace sempp::cell {
+
+// Eq. 17: N(mu, sigma^2) fitted to the polar distances p of a cell's elements,
+//   Pi_dp = mu - pi_dp sigma (rear),  Pi_p = mu + pi_p sigma (front).
+struct PolarThresholds {
+  double mu = 0, sigma = 0, front = 0, rear = 0;
+};
+PolarThresholds polar_thresholds(const std::vector<double>& p, double pi_p, double pi_dp);
+
+// One of n candidates, uniformly, from a uniform deviate u in (0, 1].
+std::size_t pick(std::size_t n, double u);
+
+// The candidates with the largest (most = true) or smallest value, for density-aware remodeling.
+std::vector<std::size_t> extremes(const std::vector<double>& value, bool most);
+
+}  // namespace sempp::cell
