@@ -43,3 +43,7 @@ target_link_libraries(test_render PRIVATE sempp_viz PkgConfig::CAIRO)
 add_test(NAME figures COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_figures.py
                               $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(figures PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+# Remodeling: selection rules, events, and the migration and circling scenarios run in full (~2 min).
+sempp_test(test_remodeling unit/test_remodeling.cpp)
+target_link_libraries(test_remodeling PRIVATE sempp_io)
+target_compile_definitions(test_remodeling PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

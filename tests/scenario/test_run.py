@@ -82,7 +82,7 @@ class Outputs(Base):
         self.assertEqual(half["elements"], 2 * 38)
         self.assertEqual(rows[-1]["elements"], 2 * 150)
         cheader, crows = read_csv(os.path.join(d, "cells.csv"))
-        self.assertEqual(cheader, ["time", "cell", "type", "elements", "x", "y", "rg"])
+        self.assertEqual(cheader, ["time", "cell", "type", "elements", "x", "y", "rg", "phi_sum"])
         self.assertEqual(len(crows), 2 * len(rows))
         frames = sorted(f for f in os.listdir(os.path.join(d, "frames")) if f.endswith(".vtp"))
         self.assertEqual(len(frames), 7)  # t = 0, 0.5, ..., 3

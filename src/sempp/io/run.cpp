@@ -114,7 +114,7 @@ class RunOutput final : public RunObserver {
         h += name;
       }
       observables_->write(h + "\n");
-      std::string ch = dim == 3 ? "time,cell,type,elements,x,y,z,rg" : "time,cell,type,elements,x,y,rg";
+      std::string ch = dim == 3 ? "time,cell,type,elements,x,y,z,rg,phi_sum" : "time,cell,type,elements,x,y,rg,phi_sum";
       for (const std::string& c : o.cell_columns) {
         ch += ',';
         ch += c;
@@ -133,7 +133,7 @@ class RunOutput final : public RunObserver {
     for (const auto& c : o.cells) {
       rows += t + "," + std::to_string(c.cell) + "," + std::to_string(c.type) + "," + std::to_string(c.elements) + "," +
               format_double(c.centroid.x) + "," + format_double(c.centroid.y) + "," +
-              (dim == 3 ? format_double(c.centroid.z) + "," : "") + format_double(c.rg);
+              (dim == 3 ? format_double(c.centroid.z) + "," : "") + format_double(c.rg) + "," + format_double(c.phi_sum);
       for (double v : c.extra) {
         rows += ',';
         rows += format_double(v);

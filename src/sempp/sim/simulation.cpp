@@ -253,7 +253,7 @@ Observation Simulation::observe() const {
   const Box& box = e.config().box;
   const std::size_t ncells = e.cells.size();
   std::vector<Vec3> ref(ncells), sum(ncells);
-  std::vector<double> sum2(ncells, 0.0);
+  std::vector<double> sum2(ncells, 0.0), phi(ncells, 0.0);
   std::vector<std::uint32_t> count(ncells, 0);
   for (Slot i = 0; i < s.slots(); ++i) {
     if (!s.alive(i)) continue;
@@ -262,6 +262,7 @@ Observation Simulation::observe() const {
     const Vec3 d = box.minimum_image(s.position[i] - ref[c]);  // unwrapped about the first element
     sum[c] += d;
     sum2[c] += norm2(d);
+    phi[c] += s.phi[i];
     ++count[c];
   }
   Observation o;
@@ -273,7 +274,7 @@ Observation Simulation::observe() const {
     const double n = count[c];
     const Vec3 mean = (1.0 / n) * sum[c];
     const double rg = std::sqrt(std::max(0.0, sum2[c] / n - norm2(mean)));
-    o.cells.push_back({c, e.cells[c].type, count[c], box.wrap(ref[c] + mean), rg, {}});
+    o.cells.push_back({c, e.cells[c].type, count[c], box.wrap(ref[c] + mean), rg, phi[c], {}});
     if (count[c] >= 2) rg_sum += rg, ++rg_cells;
   }
   o.system = {{"time", e.time()},

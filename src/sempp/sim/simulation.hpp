@@ -41,6 +41,7 @@ struct Observation {
     std::uint32_t elements;
     Vec3 centroid;
     double rg;
+    double phi_sum;  // sum of phi over the cell's elements (element count, counting ramps)
     std::vector<double> extra;  // values of cell_columns
   };
   std::vector<CellRow> cells;
