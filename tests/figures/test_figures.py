@@ -166,6 +166,57 @@ class Render(unittest.TestCase):
         self.assertIn("holds no frames", p.stderr)
 
 
+
+class RemodelingFigures(unittest.TestCase):
+    """Figs. 12-14: the CSV beside each PNG holds the run's own cells.csv and observables.csv values."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        for name, short in (("migration_2d", ["stages.relax.duration=1", "stages.migrate.duration=5"]),
+                            ("circling_a", ["stages.adhere.duration=1", "stages.migrate.duration=3"]),
+                            ("circling_b", ["stages.adhere.duration=1", "stages.migrate.duration=3"]),
+                            ("circling_c", ["stages.adhere.duration=1", "stages.migrate.duration=3"])):
+            sets = [x for s in short for x in ("--set", s)]
+            subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", name + ".toml"), "--out",
+                            os.path.join(cls.tmp, name), *sets], check=True, capture_output=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def figure(self, *args):
+        p = subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "figures", "remodeling.py"), *args], text=True,
+                           capture_output=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        png = p.stdout.strip()
+        self.assertTrue(is_png(png), png)
+        return read_csv(os.path.splitext(png)[0] + ".csv")
+
+    def test_migration_figure_plots_the_cells_table(self):
+        run = os.path.join(self.tmp, "migration_2d")
+        header, rows = self.figure("migration", run)
+        _, cells = read_csv(os.path.join(run, "cells.csv"))
+        ch = read_csv(os.path.join(run, "cells.csv"))[0]
+        migrate = [r for r in cells if float(r[ch.index("time")]) >= 1.0]  # the migration stage, from t = 1 s
+        self.assertEqual(len(rows), len(migrate))
+        for got, want in zip(rows, migrate):
+            self.assertAlmostEqual(float(got[header.index("net_um")]), float(want[ch.index("net_displacement")]) * 1e6)
+            self.assertAlmostEqual(float(got[header.index("predicted_um")]),
+                                   float(want[ch.index("predicted_displacement")]) * 1e6)
+        self.assertGreater(float(rows[-1][header.index("net_um")]), 0.0)
+
+    def test_circling_figure_plots_the_pair_observables(self):
+        runs = [os.path.join(self.tmp, f"circling_{v}") for v in "abc"]
+        header, rows = self.figure("circling", *runs, "--out", os.path.join(self.tmp, "fig14.png"))
+        for v, run in zip("abc", runs):
+            oh, obs = read_csv(os.path.join(run, "observables.csv"))
+            migrate = [r for r in obs if float(r[oh.index("time")]) >= 1.0]
+            got = [r[header.index(f"{v}_distance_um")] for r in rows if r[header.index(f"{v}_distance_um")] != ""]
+            self.assertEqual(len(got), len(migrate), v)
+            for g, w in zip(got, migrate):
+                self.assertAlmostEqual(float(g), float(w[oh.index("pair_distance")]) * 1e6, msg=v)
+
 if __name__ == "__main__":
     SEMPP, SOURCE = sys.argv[1], sys.argv[2]
     unittest.main(argv=[sys.argv[0]], verbosity=2)

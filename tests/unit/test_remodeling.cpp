@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <omp.h>
 #include <memory>
 #include <numeric>
 #include <ranges>
@@ -12,6 +14,7 @@
 
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/cell/remodeling.hpp"
+#include "sempp/core/error.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
@@ -240,7 +243,7 @@ TEST(MigrationEvents, RampsRemoveTheJolt) {
   // Isolated events (one per T_p = 4 s) against the same run without events (Brownian steps only)
   // and against events without ramps (phi jumps within one step). With ramps the largest step is
   // set by the pull of F_p2 (a = alpha + 8 (1 - phi)) on the removed element's neighbours, about
-  // f r_eq / eta per second whatever T_p (docs/remodeling.md), a few ordinary steps; without ramps
+  // a velocity f r_eq / eta whatever T_p (docs/model.md), a few ordinary steps; without ramps
   // it is tens of them.
   const double ordinary = largest_step(false, "4.0", "4.0"), ramped = largest_step(true, "4.0", "4.0");
   const double instant = largest_step(true, "1e-3", "4.0");
@@ -251,6 +254,45 @@ TEST(MigrationEvents, RampsRemoveTheJolt) {
   EXPECT_GE(instant, 10.0 * ordinary);
 }
 
+TEST(MigrationEvents, SameRunAtAnyThreadCountAndAfterAResume) {
+  // Circling (b) has both event processes; 5 s of its migration stage, on 1 and 2 threads, and
+  // once more from its checkpoint half-way (checkpoints every 2.5 s in all three runs).
+  const std::vector<std::string> short_run = {"stages.adhere.duration=1.0", "stages.migrate.duration=5.0",
+                                              "output.checkpoint_interval=2.5"};
+  auto final_state = [&](int threads, bool resume) {
+    omp_set_num_threads(threads);
+    auto sim = load("circling_b", short_run);
+    if (resume) {
+      struct Cut : RunObserver {
+        std::string saved;
+        void checkpoint(const Simulation& s) override {
+          if (s.stage() == 1 && saved.empty()) saved = s.save_state();
+        }
+      } cut;
+      sim->run(cut);
+      auto again = load("circling_b", short_run);
+      again->load_state(cut.saved);
+      RunObserver none;
+      again->run(none);
+      sim = std::move(again);
+    } else {
+      RunObserver none;
+      sim->run(none);
+    }
+    std::map<ElementId, Vec3> out;
+    const ElementStore& st = sim->engine().elements;
+    for (Slot i = 0; i < st.slots(); ++i)
+      if (st.alive(i)) out[st.id[i]] = st.position[i];
+    return out;
+  };
+  const auto one = final_state(1, false), two = final_state(2, false), resumed = final_state(2, true);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_GT(one.rbegin()->first, 200u);  // events happened: ids beyond the initial 200
+  EXPECT_TRUE(one == two) << "1 vs 2 threads";
+  EXPECT_TRUE(one == resumed) << "resumed half-way";
+}
+
 // ---------------------------------------------------------------- migration (Figs. 12, 13)
 
 namespace {
@@ -259,6 +301,7 @@ struct Travel {
   double net = 0, directionality = 0, predicted = 0, diameter = 0;
   int max_clusters = 0;
   std::size_t count_mismatch = 0;
+  double worst_phi = 0;  // largest |sum of phi - N| of the cell
 };
 
 // Runs a migration scenario and measures cell 0 over its last stage.
@@ -283,11 +326,16 @@ Travel migrate(const std::string& name, const std::vector<std::string>& override
     if (s.stage() != last) return;
     if (s.stage_step() == 1) start = centroid(s, 0);
     if (s.stage_step() % 1000 != 0) return;  // every second
-    std::uint32_t count = 0, ramping = 0;
+    std::uint32_t count = 0, growing = 0, shrinking = 0;
+    double phi = 0.0;
     const ElementStore& st = s.engine().elements;
     for (Slot i = 0; i < st.slots(); ++i)
-      if (st.alive(i) && st.cell[i] == 0) ++count, ramping += st.phi_state[i] != PhiState::Steady;
-    tr.count_mismatch += ramping == 0 && count != n;
+      if (st.alive(i) && st.cell[i] == 0) {
+        ++count, phi += st.phi[i];
+        growing += st.phi_state[i] == PhiState::Polymerizing, shrinking += st.phi_state[i] == PhiState::Depolymerizing;
+      }
+    tr.count_mismatch += count != n + growing || growing != shrinking;
+    tr.worst_phi = std::max(tr.worst_phi, std::abs(phi - n));
     tr.max_clusters = std::max(tr.max_clusters, clusters(s.engine(), 0, link));
   });
   const Observation ob = sim->observe();
@@ -301,15 +349,17 @@ Travel migrate(const std::string& name, const std::vector<std::string>& override
 
 void expect_migrates(const std::string& name, const std::vector<std::string>& overrides = {}) {
   const Travel on = migrate(name, overrides, true), off = migrate(name, overrides, false);
-  std::printf("%s: %.1f um (%.2f diameters), directionality %.2f, predicted %.1f um (%+.1f %%), %d cluster(s); "
-              "without migration %.2f um (%.3f diameters)\n",
+  std::printf("%s: %.1f um (%.2f diameters), directionality %.2f, predicted %.1f um (%+.1f %%), %d cluster(s), "
+              "|sum phi - N| <= %.2g; without migration %.2f um (%.3f diameters)\n",
               name.c_str(), on.net * 1e6, on.net / on.diameter, on.directionality, on.predicted * 1e6,
-              100.0 * (on.net / on.predicted - 1.0), on.max_clusters, off.net * 1e6, off.net / off.diameter);
+              100.0 * (on.net / on.predicted - 1.0), on.max_clusters, on.worst_phi, off.net * 1e6,
+              off.net / off.diameter);
   EXPECT_GE(on.net, 2.0 * on.diameter);
   EXPECT_GE(on.directionality, 0.7);
   EXPECT_NEAR(on.net / on.predicted, 1.0, 0.2);
   EXPECT_EQ(on.max_clusters, 1);
   EXPECT_EQ(on.count_mismatch, 0u);
+  EXPECT_LE(on.worst_phi, 1.0);
   EXPECT_LT(off.net, 0.2 * off.diameter);
   EXPECT_EQ(off.max_clusters, 1);
 }
@@ -369,4 +419,81 @@ TEST(Circling, DensityRemodelingKeepsContactWhileTheCellCircles) {
 TEST(Circling, InternalDensityRemodelingDoesNotHold) {
   const Circling c = circle("circling_c");  // the paper: (c) does not reproduce (b)
   EXPECT_LT(c.contact_fraction, 1.0);
+}
+
+// ---------------------------------------------------------------- density-aware remodeling presets
+
+namespace {
+
+// circling_b with the remodeling strategy replaced by `preset`, written beside the test's files.
+std::string circling_with_preset(const std::string& preset) {
+  std::ifstream in(std::string(SEMPP_SOURCE_DIR) + "/scenarios/circling_b.toml");
+  std::string text, line;
+  while (std::getline(in, line))
+    if (line.rfind("metric", 0) != 0 && line.rfind("where", 0) != 0 && line.rfind("direction", 0) != 0)
+      text += line + "\n";
+  const std::string path = ::testing::TempDir() + "circling_" + preset + ".toml";
+  std::ofstream(path) << text << "preset = \"" << preset << "\"\n";  // [processes.remodeling] is the last table
+  return path;
+}
+
+}  // namespace
+
+// Observables fall on the event steps (both every 0.5 s) and are taken after the processes, so
+// they see the density the process used, the fresh copy (phi 0) on its parent and the element
+// whose removal just began (phi 1).
+struct AtEvents : RunObserver {
+  std::function<void(const Simulation&)> each;
+  void observables(const Simulation& s) override { each(s); }
+};
+
+TEST(RemodelingPresets, PicksTheDensityExtremesOfThePresetsElements) {
+  for (const std::string preset : {"internal", "internal_membrane", "external"}) {
+    auto loaded = io::load_scenario(circling_with_preset(preset),
+                                    {"stages.migrate.duration=10.0", "output.observable_interval=0.5"});
+    Simulation sim(loaded.scenario);
+    sim.check_start();
+    const bool membrane_only = preset != "internal";
+    auto metric = [&](const ElementStore& s, Slot i) -> double {
+      return preset == "external" ? s.density_ext[i] : s.density_int[i];
+    };
+    std::size_t events = 0, at_max = 0, at_min = 0;
+    AtEvents o;
+    o.each = [&](const Simulation& s) {
+      if (s.stage() != 1 || s.stage_step() == 0) return;
+      const ElementStore& st = s.engine().elements;
+      std::vector<Slot> fresh, leaving, eligible;
+      for (Slot i = 0; i < st.slots(); ++i) {
+        if (!st.alive(i) || st.cell[i] != 0 || st.kind[i] != ElementKind::Sce) continue;
+        if (st.phi_state[i] == PhiState::Polymerizing && st.phi[i] == 0.0) fresh.push_back(i);
+        const bool just_left = st.phi_state[i] == PhiState::Depolymerizing && st.phi[i] == 1.0;
+        if (just_left) leaving.push_back(i);
+        if ((st.phi_state[i] == PhiState::Steady || just_left) && (!membrane_only || (st.flags[i] & flag::kMembrane)))
+          eligible.push_back(i);
+      }
+      ASSERT_EQ(fresh.size(), 1u) << preset << " t " << s.engine().time();
+      ASSERT_EQ(leaving.size(), 1u) << preset << " t " << s.engine().time();
+      double hi = -INFINITY, lo = INFINITY, parent = NAN;
+      for (Slot i : eligible) {
+        hi = std::max(hi, metric(st, i)), lo = std::min(lo, metric(st, i));
+        if (st.position[i] == st.position[fresh[0]]) parent = metric(st, i);
+      }
+      ++events, at_max += parent == hi, at_min += metric(st, leaving[0]) == lo;
+    };
+    sim.run(o);
+    std::printf("%s: %zu events, %zu inserted at the largest and %zu removed at the smallest density\n",
+                preset.c_str(), events, at_max, at_min);
+    EXPECT_EQ(events, 20u) << preset;  // every 0.5 s over 10 s
+    EXPECT_EQ(at_max, events) << preset;
+    EXPECT_EQ(at_min, events) << preset;
+  }
+}
+
+TEST(RemodelingPresets, APresetExcludesTheKeysItSets) {
+  try {
+    load("circling_b", {"processes.remodeling.preset=external"});
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not with `preset`"), std::string::npos) << e.what();
+  }
 }

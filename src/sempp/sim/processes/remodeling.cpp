@@ -32,10 +32,9 @@ KeySpec types_key(std::string doc) {
   return k;
 }
 
-KeySpec choice_key(std::string name, std::vector<std::string> choices, std::string def, std::string doc) {
+KeySpec choice_key(std::string name, std::vector<std::string> choices, std::string doc) {  // optional, no default
   KeySpec k = key_spec(std::move(name), ValueKind::String, "", std::move(doc));
   k.choices = std::move(choices);
-  k.default_value = std::move(def);
   return k;
 }
 
@@ -218,17 +217,40 @@ class Migration final : public Process {
 
 // ---------------------------------------------------------------- density-aware remodeling
 
+// The strategy: a preset (the two the paper found stable for three interacting cells, Sec. 4.2)
+// or metric / where / direction given one by one (defaults d, all, low_to_high).
+struct Strategy {
+  std::string metric = "d", where = "all", direction = "low_to_high";
+};
+
+Strategy strategy(const ProcessConfig& c) {
+  Strategy st;
+  const auto preset = c.find("preset");
+  if (preset != c.end()) {
+    for (const char* key : {"metric", "where", "direction"})
+      if (c.count(key))
+        throw InputError(std::string("processes.remodeling.") + key + ": not with `preset` (the preset sets it)");
+    const std::string& name = std::get<std::string>(preset->second);
+    st.metric = name == "external" ? "d_ext" : "d_int";
+    st.where = name == "internal" ? "all" : "membrane";
+    return st;
+  }
+  if (auto it = c.find("metric"); it != c.end()) st.metric = std::get<std::string>(it->second);
+  if (auto it = c.find("where"); it != c.end()) st.where = std::get<std::string>(it->second);
+  if (auto it = c.find("direction"); it != c.end()) st.direction = std::get<std::string>(it->second);
+  return st;
+}
+
 class Remodeling final : public Process {
  public:
   Remodeling(const ProcessConfig& c, Simulation& sim)
       : ramp_(config_number(c, "ramp", 1.0)),
         interval_(config_has(c, "interval") ? config_number(c, "interval", 1.0) : ramp_),
         types_(acting_types(c, sim.scenario(), "remodeling")) {
-    const std::string metric = std::get<std::string>(c.at("metric"));
-    metric_ = metric == "d_int" ? 1 : metric == "d_ext" ? 2 : 0;
-    const std::string where = std::get<std::string>(c.at("where"));
-    where_ = where == "membrane" ? 1 : where == "interior" ? 2 : 0;
-    low_to_high_ = std::get<std::string>(c.at("direction")) == "low_to_high";
+    const Strategy st = strategy(c);
+    metric_ = st.metric == "d_int" ? 1 : st.metric == "d_ext" ? 2 : 0;
+    where_ = st.where == "membrane" ? 1 : st.where == "interior" ? 2 : 0;
+    low_to_high_ = st.direction == "low_to_high";
     require_companion(sim.scenario(), "remodeling", "density");
     if (where_ != 0) require_companion(sim.scenario(), "remodeling", "membrane");
     require(interval_ > 0.0, "processes.remodeling.interval", "> 0 s", interval_);
@@ -384,14 +406,18 @@ ProcessInfo remodeling_process_info() {
   info.name = "remodeling";
   info.doc = "Density-aware remodeling (Sec. 4.2): every `interval` one element is duplicated where the density "
              "is highest and one removed where it is lowest (low_to_high), or the reverse, among the membrane, "
-             "interior or all elements of a cell. Needs the density (and, unless where = \"all\", membrane) "
-             "process in the same stage.";
+             "interior or all elements of a cell; `preset` names one of the two strategies the paper found stable "
+             "for three interacting cells. Needs the density (and, unless where = \"all\", membrane) process in "
+             "the same stage.";
   info.keys = {number_key("ramp", "s", 1.0, 0.0, "T_p of the events", true),
                number_key("interval", "s", std::nullopt, 0.0, "time between events of a cell (default: T_p)", true),
-               choice_key("metric", {"d", "d_int", "d_ext"}, "d", "density: total, same cell, other cells"),
-               choice_key("where", {"all", "membrane", "interior"}, "all", "elements that remodel"),
-               choice_key("direction", {"low_to_high", "high_to_low"}, "low_to_high",
-                          "low_to_high: remove where the density is low, insert where it is high"),
+               choice_key("preset", {"internal", "internal_membrane", "external"},
+                          "the stable strategies of Sec. 4.2, low_to_high: internal = d_int, all elements; "
+                          "internal_membrane = d_int, membrane only; external = d_ext, membrane only"),
+               choice_key("metric", {"d", "d_int", "d_ext"}, "density: total, same cell, other cells (default d)"),
+               choice_key("where", {"all", "membrane", "interior"}, "elements that remodel (default all)"),
+               choice_key("direction", {"low_to_high", "high_to_low"},
+                          "low_to_high (default): remove where the density is low, insert where it is high"),
                types_key("cell types that remodel (default: all)")};
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Remodeling>(c, sim);
