@@ -41,6 +41,9 @@ void add_check_command(CLI::App& app) {
     const Scenario& s = loaded.scenario;
     std::vector<potentials::ScaledParams> scaled;
     const EngineConfig cfg = engine_config(s, scaled);
+    const auto simulation = io::make_simulation(loaded, *file);
+    Simulation& sim = *simulation;
+    sim.check_start();  // the first stage's walls and processes, before anything is reported valid
     std::cout << *file << ": valid " << s.system.dimension << "D scenario\n\ncell types (Eq. 6):\n";
     for (std::size_t t = 0; t < s.types.size(); ++t) {
       const auto& p = scaled[t];
@@ -55,8 +58,6 @@ void add_check_command(CLI::App& app) {
                   << " m^2/s at T = " << format_double(*s.system.noise.temperature) << " K\n";
     }
     std::cout << "\nneighbour lists: skin = " << format_double(cfg.skin) << " m\n";
-    const auto simulation = io::make_simulation(loaded, *file);
-    Simulation& sim = *simulation;
     std::cout << "initial state: " << sim.engine().cells.size() << " cells, " << sim.engine().elements.live()
               << " elements\n";
     const double bound = sim.engine().stable_time_step();

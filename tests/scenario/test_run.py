@@ -390,6 +390,22 @@ class BadInput(Base):
                                             'box_lo = ["-5 um", "-5 um"]\nbox_hi = ["5 um", "5 um"]'),
                           "periodic box length along axis x")
 
+    def test_cells_behind_a_wall(self):
+        wall = '[walls.floor]\naxis = "y"\nposition = "2 um"\nside = "above"\n'
+        self.expect_error(self.BASE + wall, "walls.floor:", "elements are on the wrong side of the wall",
+                          'when stage "relax" starts')
+
+    def test_remodeling_processes_need_their_companions(self):
+        migrate = self.BASE.replace('dt = 1e-3\n', 'dt = 1e-3\nprocesses = ["migration"]\n')
+        self.expect_error(migrate, 'stages.relax.processes: "migration" needs "polarity" in the same stage')
+        remodel = self.BASE.replace('dt = 1e-3\n', 'dt = 1e-3\nprocesses = ["remodeling"]\n')
+        self.expect_error(remodel, 'stages.relax.processes: "remodeling" needs "density" in the same stage')
+        both = self.BASE.replace('dt = 1e-3\n', 'dt = 1e-3\nprocesses = ["density", "remodeling"]\n')
+        self.expect_error(both + '[processes.remodeling]\npreset = "external"\nmetric = "d"\n',
+                          "processes.remodeling.metric: not with `preset`")
+        self.expect_error(both + '[processes.remodeling]\nwhere = "membrane"\n',
+                          '"remodeling" needs "membrane" in the same stage')
+
     def test_bad_overrides(self):
         self.expect_error(self.BASE, "--set stages.grow.dt: no entry \"grow\" in stages (entries: relax)",
                           args=("--set", "stages.grow.dt=1e-4"))
