@@ -10,6 +10,7 @@ add_library(sempp
   sempp/integrate/brownian.cpp
   sempp/cell/anatomy.cpp
   sempp/cell/remodeling.cpp
+  sempp/cell/cycle.cpp
   sempp/sim/engine.cpp
   sempp/sim/initial_state.cpp
   sempp/sim/schema.cpp
@@ -18,6 +19,8 @@ add_library(sempp
   sempp/sim/processes/growth.cpp
   sempp/sim/processes/anatomy.cpp
   sempp/sim/processes/remodeling.cpp
+  sempp/sim/processes/common.cpp
+  sempp/sim/processes/cell_cycle.cpp
   sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

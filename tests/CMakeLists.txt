@@ -47,3 +47,7 @@ set_tests_properties(figures PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=
 sempp_test(test_remodeling unit/test_remodeling.cpp)
 target_link_libraries(test_remodeling PRIVATE sempp_io)
 target_compile_definitions(test_remodeling PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Cell cycle: the cycle as data, divisions, colonies against a branching process.
+sempp_test(test_cell_cycle unit/test_cell_cycle.cpp)
+target_link_libraries(test_cell_cycle PRIVATE sempp_io)
+target_compile_definitions(test_cell_cycle PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

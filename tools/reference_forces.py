@@ -7,7 +7,7 @@ force is along the pair axis (positive = repulsive) and energy is V(r) - V(r_c) 
   s = sqrt(1 + ln(2/alpha)/rho);  E = exp(rho (1 - (s r)^2 / (phi req)^2))           Eqs. 9, 13
   F = 2 s r rho u0 / req^2 (2 E^2 - a E),  a = alpha (m, p1) or alpha + 8 (1 - phi) (p2)  Eqs. 8, 12, 14
   V = u0 phi^2 / s (E^2 - a E),  cutoff r_c = 2.5 req max(1, phi)
-  nucleus: F(n(r)) with n = max(r - (rnuc - req), rmin)                                    Eq. 15
+  nucleus: F(n(r)) with n = max(r - (rnuc - req), phi rmin)                                Eq. 15
 
 and DIR/reference_walls.csv with rows  form,epsilon,sigma,rcut,r,force,energy  for the LJ 9-3 wall
 (Eq. 16): paper V = 3 sqrt(3) eps [(sigma/r)^9 - (sigma/r)^3], lammps V = eps [2/15 (sigma/r)^9 - (sigma/r)^3],
@@ -48,6 +48,7 @@ def law_values(law, alpha, rho, u0, req, phi, rnuc, rmin, r):
             return mp.mpf(0), mp.mpf(0), None
         return F(r), V(r) - V(rc), (lambda x: V(x))
     shift = rnuc - req
+    rmin = rmin * phi  # the saturation distance scales with phi, as the zero of F_p1 does (docs/model.md)
     n = max(r - shift, rmin)
     if n >= rc:
         return mp.mpf(0), mp.mpf(0), None

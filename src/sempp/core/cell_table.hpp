@@ -15,6 +15,7 @@ struct Cell {
   std::uint32_t elements = 0;  // live elements, the nucleus included
   Vec3 polarity{};             // unit polarity vector p_i (Sec. 2.2.2), 0 until known
   double elongation = 0.0;     // major / minor axis of the fitted ellipse (ellipsoid), 0 until known
+  std::int8_t phase = -1;      // cell-cycle phase index (cell/cycle.hpp), -1 outside a cycle
 };
 
 class CellTable {
@@ -24,6 +25,9 @@ class CellTable {
   CellId create(std::uint16_t type) {
     Cell c;
     c.type = type;
+    return add(c);
+  }
+  CellId add(const Cell& c) {
     rows.push_back(c);
     return static_cast<CellId>(rows.size() - 1);
   }

@@ -22,6 +22,7 @@ Slot ElementStore::add(const ElementInit& init) {
   flags.push_back(0);
   normal.push_back(Vec3{});
   polar.push_back(0.0);
+  external_force.push_back(Vec3{});
   density_int.push_back(0);
   density_ext.push_back(0);
   return s;

@@ -46,13 +46,15 @@ class ElementStore {
   std::vector<Vec3> normal;
   std::vector<double> polar;
   std::vector<std::uint16_t> density_int, density_ext;
+  // A force set by a process and added to the pair forces (N): the mitotic spindle (Sec. 4.3).
+  std::vector<Vec3> external_force;
 
   // Applies f to every column, in a fixed order (permutation, resize, serialisation).
   template <class F>
   void for_each_column(F&& f) {
     f(position), f(id), f(cell), f(type), f(kind), f(radius), f(drag), f(phi), f(phi_state);
     f(ramp_from), f(ramp_to), f(ramp_start), f(ramp_duration), f(flags);
-    f(normal), f(polar), f(density_int), f(density_ext);
+    f(normal), f(polar), f(density_int), f(density_ext), f(external_force);
   }
   template <class F>
   void for_each_column(F&& f) const {

@@ -16,6 +16,7 @@ enum class Stream : std::uint64_t {
   Initialization = 2, // per element or cell: jitter of generated initial states
   Polarity = 3,       // per cell: rotational noise of an imposed polarity
   Remodeling = 4,     // per cell: which elements a migration or remodeling event picks
+  CellCycle = 5,      // per cell and phase entry: phase durations; growth picks use Growth
 };
 
 struct Key {

@@ -23,7 +23,7 @@ struct Checkpoint {
   std::string state;  // Simulation::save_state()
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: cells carry their cycle phase
 
 std::string encode_checkpoint(const Checkpoint& c);
 // Throws RuntimeError naming `path` when the data is not a valid checkpoint.

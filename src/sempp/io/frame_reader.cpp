@@ -72,6 +72,7 @@ Frame read_frame(const std::string& path) {
     else if (type == "UInt32") decode<std::uint32_t>(data, size, values);
     else if (type == "UInt16") decode<std::uint16_t>(data, size, values);
     else if (type == "UInt8") decode<std::uint8_t>(data, size, values);
+    else if (type == "Int8") decode<std::int8_t>(data, size, values);
     else throw bad("unsupported type " + type);
     if (name == "Points") {
       f.points.resize(values.size() / 3);

@@ -34,6 +34,7 @@ std::string vtp_frame(const Simulation& sim) {
   std::vector<std::uint32_t> cell;
   std::vector<std::uint16_t> type;
   std::vector<std::uint8_t> kind, membrane;
+  std::vector<std::int8_t> phase;
   std::vector<double> phi, radius, normal, polar;
   std::vector<std::uint16_t> density_int, density_ext;
   for (Slot i = 0; i < s.slots(); ++i) {
@@ -51,6 +52,7 @@ std::string vtp_frame(const Simulation& sim) {
     polar.push_back(s.polar[i]);
     density_int.push_back(s.density_int[i]);
     density_ext.push_back(s.density_ext[i]);
+    phase.push_back(e.cells[s.cell[i]].phase);
   }
   const std::size_t n = id.size();
   std::vector<std::int64_t> connectivity(n), offsets(n);
@@ -74,6 +76,7 @@ std::string vtp_frame(const Simulation& sim) {
     a.array("UInt16", "density_int", density_int);
     a.array("UInt16", "density_ext", density_ext);
   }
+  if (sim.has_process("cell_cycle")) a.array("Int8", "phase", phase);
   a.xml << "      </PointData>\n      <Points>\n";
   a.array("Float64", "Points", points, 3);
   a.xml << "      </Points>\n      <Verts>\n";

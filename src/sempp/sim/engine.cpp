@@ -66,6 +66,16 @@ void Engine::remove_now(Slot s) {
   --cells[elements.cell[s]].elements;
 }
 
+void Engine::move_to_cell(Slot s, CellId c) {
+  require(elements.alive(s), "element to move", "a live element", s);
+  require(c < cells.size() && cells[c].alive, "cell id", "a live cell", c);
+  require(cells[c].type == elements.type[s], "cell of the element", "a cell of the element's type", c);
+  --cells[elements.cell[s]].elements;
+  ++cells[c].elements;
+  elements.cell[s] = c;
+  rebuild_requested_ = true;
+}
+
 void Engine::set_pair_table(PairTable pairs) {
   require(pairs.types() == config_.pairs.types(), "number of cell types of the new pair table",
           "the engine's number of types", pairs.types());
@@ -136,6 +146,18 @@ void Engine::refresh_lists() {
 void Engine::compute_forces() {
   refresh_lists();
   sempp::compute_forces(elements, list_, force_field(), config_.box, force_, force_work_);
+  if (has_external_force_)
+    for (Slot i = 0; i < elements.slots(); ++i) force_[i] += elements.external_force[i];
+}
+
+void Engine::rescan_external_forces() {
+  has_external_force_ = false;
+  for (const Vec3& f : elements.external_force) has_external_force_ = has_external_force_ || norm2(f) > 0.0;
+}
+
+void Engine::set_external_force(Slot s, const Vec3& f) {
+  elements.external_force[s] = f;
+  if (norm2(f) > 0.0) has_external_force_ = true;
 }
 
 double Engine::potential_energy() {

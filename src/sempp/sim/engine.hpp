@@ -48,6 +48,12 @@ class Engine {
   // Depolymerization: phi ramped to 0 over ramp_duration with F_p2 (Eq. 14), then removed.
   void begin_removal(Slot s, double ramp_duration);
   void remove_now(Slot s);
+  // Reassigns an element to another cell (division); the lists are rebuilt (intra/inter laws change).
+  void move_to_cell(Slot s, CellId c);
+  // A force added to the pair forces of element s (N) until set again (ElementStore::external_force).
+  void set_external_force(Slot s, const Vec3& f);
+  // After the store was loaded from a checkpoint: whether any external force is set.
+  void rescan_external_forces();
 
   // --- running ---
   void step();
@@ -103,6 +109,7 @@ class Engine {
   double time_origin_ = 0.0;
   bool rebuild_requested_ = true;
   double last_max_displacement_ = 0.0;
+  bool has_external_force_ = false;  // once any was set (then every force evaluation adds the column)
 };
 
 }  // namespace sempp

@@ -1,6 +1,7 @@
 #include "sempp/sim/process.hpp"
 
 #include "sempp/sim/processes/anatomy.hpp"
+#include "sempp/sim/processes/cell_cycle.hpp"
 #include "sempp/sim/processes/growth.hpp"
 #include "sempp/sim/processes/remodeling.hpp"
 
@@ -16,6 +17,7 @@ const std::vector<ProcessInfo>& process_registry() {
       migration_process_info(),
       remodeling_process_info(),
       cell_pair_process_info(),
+      cell_cycle_process_info(),
   };
   return registry;
 }

@@ -316,7 +316,7 @@ std::string Simulation::save_state() const {
   w.put(s.next_id());
   s.for_each_column([&](auto& column) { w.put_vector(column); });
   w.put(static_cast<std::uint64_t>(e.cells.size()));
-  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements), w.put(c.polarity), w.put(c.elongation);
+  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements), w.put(c.polarity), w.put(c.elongation), w.put(c.phase);
   w.put_vector(grow_cells_);
   w.put(static_cast<std::uint64_t>(processes_.size()));
   for (std::size_t k = 0; k < processes_.size(); ++k) {
@@ -357,6 +357,7 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
     if (column.size() != n) throw RuntimeError("simulation state: inconsistent element columns");
   });
   s.restore_counters(next_id);
+  engine_->rescan_external_forces();
   engine_->cells.rows.resize(r.get<std::uint64_t>());
   for (Cell& c : engine_->cells.rows) {
     c.type = type_map.at(r.get<std::uint16_t>());
@@ -364,6 +365,7 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
     c.elements = r.get<std::uint32_t>();
     c.polarity = r.get<Vec3>();
     c.elongation = r.get<double>();
+    c.phase = r.get<std::int8_t>();
   }
   for (std::size_t i = 0; i < n; ++i) s.type[i] = type_map.at(s.type[i]);
   std::vector<CellId> grow;

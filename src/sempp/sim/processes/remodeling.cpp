@@ -11,6 +11,7 @@
 #include "sempp/core/bytes.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/integrate/rng.hpp"
+#include "sempp/sim/processes/common.hpp"
 #include "sempp/sim/simulation.hpp"
 
 namespace sempp {
@@ -38,30 +39,6 @@ KeySpec choice_key(std::string name, std::vector<std::string> choices, std::stri
   return k;
 }
 
-// Cell types a process acts on: the listed names, or all.
-std::vector<bool> acting_types(const ProcessConfig& c, const Scenario& sc, const std::string& process) {
-  std::vector<bool> out(sc.types.size(), true);
-  const auto it = c.find("types");
-  if (it == c.end()) return out;
-  std::fill(out.begin(), out.end(), false);
-  for (const std::string& name : std::get<std::vector<std::string>>(it->second)) {
-    const int t = sc.type_index(name);
-    if (t < 0) throw InputError("processes." + process + ".types: no cell type \"" + name + "\"");
-    out[static_cast<std::size_t>(t)] = true;
-  }
-  return out;
-}
-
-// Every stage that runs `process` also runs `needed`.
-void require_companion(const Scenario& sc, const std::string& process, const std::string& needed) {
-  for (const StageDef& st : sc.stages) {
-    const auto& p = st.processes;
-    if (std::find(p.begin(), p.end(), process) != p.end() && std::find(p.begin(), p.end(), needed) == p.end())
-      throw InputError("stages." + st.name + ".processes: \"" + process + "\" needs \"" + needed +
-                       "\" in the same stage");
-  }
-}
-
 // Event k (k = 1, 2, ...) of a cell falls at start + k interval.
 struct EventClock {
   double start = 0.0;
@@ -73,17 +50,6 @@ struct EventClock {
     return started && t >= start + (events_done + 1) * interval - 1e-9 * interval;
   }
 };
-
-// The live, steady SCEs of every cell in `wanted` (a polymerizing or depolymerizing element is
-// not picked again).
-std::map<CellId, std::vector<Slot>> steady_members(const ElementStore& s, const std::vector<CellId>& wanted) {
-  std::map<CellId, std::vector<Slot>> out;
-  for (CellId c : wanted) out[c];
-  for (Slot i = 0; i < s.slots(); ++i)
-    if (s.alive(i) && s.kind[i] == ElementKind::Sce && s.phi_state[i] == PhiState::Steady)
-      if (auto it = out.find(s.cell[i]); it != out.end()) it->second.push_back(i);
-  return out;
-}
 
 // Coupled polymerization / depolymerization: a copy of `front` at its position (phi 0 -> 1, F_p1)
 // and the removal of `rear` (phi 1 -> 0, F_p2), both over the same ramp, so the sum of phi and,
@@ -126,7 +92,7 @@ class Migration final : public Process {
     if (due.empty()) return;
     const Box& box = e.config().box;
     const auto shapes = cell::fit_shapes(e.elements, e.cells.size(), box);
-    const auto members = steady_members(e.elements, due);
+    const auto members = sce_members(e.elements, due, true)  /* a ramping element is not picked again */;
     for (CellId c : due) {
       Track& tr = cells_[c];
       ++tr.events;
@@ -271,7 +237,7 @@ class Remodeling final : public Process {
       if (e.cells[c].alive && clock_.due(e.time(), n, interval_)) due.push_back(c);
     if (due.empty()) return;
     const ElementStore& s = e.elements;
-    const auto members = steady_members(s, due);
+    const auto members = sce_members(s, due, true);
     for (CellId c : due) {
       ++events_[c];
       std::vector<Slot> eligible;

@@ -1,0 +1,96 @@
+#include "sempp/cell/cycle.hpp"
+
+#include <map>
+#include <numeric>
+
+#include "sempp/core/error.hpp"
+
+namespace sempp::cell {
+
+void validate(const CycleModel& m, const std::string& where) {
+  const int n = static_cast<int>(m.phases.size());
+  if (n == 0) throw InputError(where + ".phases: at least one phase");
+  std::map<std::string, int> seen;
+  for (int k = 0; k < n; ++k) {
+    const CyclePhase& p = m.phases[k];
+    const std::string at = where + ": phase \"" + p.name + "\"";
+    if (!seen.emplace(p.name, k).second) throw InputError(at + " is listed twice");
+    if (!(p.mean > 0.0)) throw InputError(at + ": mean duration must be > 0 s, got " + format_double(p.mean));
+    if (!(p.sd >= 0.0)) throw InputError(at + ": standard deviation must be >= 0 s, got " + format_double(p.sd));
+    if (p.next < 0 || p.next >= n) throw InputError(at + ": its next phase is not in the cycle");
+    const CyclePhase& next = m.phases[p.next];
+    if (p.action == PhaseAction::Mitosis && next.action != PhaseAction::Cytokinesis)
+      throw InputError(at + " (mitosis) must be followed by a cytokinesis phase, not \"" + next.name + "\"");
+    if (next.action == PhaseAction::Cytokinesis && p.action != PhaseAction::Mitosis)
+      throw InputError(where + ": phase \"" + next.name + "\" (cytokinesis) must follow a mitosis phase, not \"" +
+                       p.name + "\"");
+  }
+  if (m.start < 0 || m.start >= n) throw InputError(where + ".start: not a phase of the cycle");
+  if (m.phases[m.start].action == PhaseAction::Cytokinesis)
+    throw InputError(where + ".start: a cycle cannot start in cytokinesis (it needs two nuclei)");
+}
+
+double draw_duration(const CyclePhase& p, const rng::Key& key) {
+  if (p.sd == 0.0) return p.mean;
+  for (std::uint64_t sub = 0;; ++sub) {
+    const double g = rng::normals(key, sub)[0];
+    const double d = p.mean + p.sd * g;
+    if (d > 0.0) return d;
+  }
+}
+
+std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b) {
+  std::vector<std::uint8_t> out(to_a.size());
+  for (std::size_t k = 0; k < to_a.size(); ++k) out[k] = norm2(to_b[k]) < norm2(to_a[k]) ? 1 : 0;
+  return out;
+}
+
+void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link) {
+  const std::size_t n = position.size();
+  auto linked = [&](std::size_t a, std::size_t b) { return norm2(position[a] - position[b]) < link * link; };
+  // One piece at a time, the smallest first: moving it may join two pieces of the other side.
+  for (std::size_t round = 0; round < n; ++round) {
+    std::vector<std::size_t> root(n);
+    std::iota(root.begin(), root.end(), 0);
+    auto find = [&](std::size_t a) {
+      while (root[a] != a) a = root[a] = root[root[a]];
+      return a;
+    };
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b)
+        if (side[a] == side[b] && linked(a, b)) root[find(a)] = find(b);
+    std::vector<std::size_t> size(n, 0);
+    for (std::size_t a = 0; a < n; ++a) ++size[find(a)];
+    std::size_t largest[2] = {n, n};
+    for (std::size_t a = 0; a < n; ++a)
+      if (find(a) == a && (largest[side[a]] == n || size[a] > size[largest[side[a]]])) largest[side[a]] = a;
+    // The smallest piece that is not its side's largest and touches the other side.
+    std::size_t pick = n;
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::size_t r = find(a);
+      if (r == largest[side[a]] || (pick != n && size[r] >= size[pick])) continue;
+      for (std::size_t b = 0; b < n; ++b)
+        if (side[b] != side[a] && linked(a, b)) {
+          pick = r;
+          break;
+        }
+    }
+    if (pick == n) return;
+    const std::uint8_t from = side[pick];
+    for (std::size_t a = 0; a < n; ++a)
+      if (side[a] == from && find(a) == pick) side[a] = 1 - from;
+  }
+}
+
+Cell daughter_of(const Cell& mother) {
+  Cell d;
+  d.type = mother.type;
+  d.alive = true;
+  d.elements = 0;
+  d.polarity = mother.polarity;
+  d.elongation = 0.0;
+  d.phase = mother.phase;
+  return d;
+}
+
+}  // namespace sempp::cell

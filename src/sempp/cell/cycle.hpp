@@ -1,0 +1,62 @@
+#pragma once
+// The cell cycle (Milde et al. 2014, Sec. 4.3) as data: phases, what each does, how long it lasts
+// and which follows, plus the pure rules of division. The process (sim/processes/cell_cycle.cpp)
+// applies them.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sempp/core/cell_table.hpp"
+#include "sempp/core/vec.hpp"
+#include "sempp/integrate/rng.hpp"
+
+namespace sempp::cell {
+
+// What a phase does while it lasts.
+//   rest:        nothing (G0)
+//   grow:        duplicate elements until the SCE count has doubled (I)
+//   mitosis:     dissolve the nucleus, insert a second, ramp both up; SCEs swell (M1)
+//   cytokinesis: split by nearest nucleus at its start, revert the swelling (M2)
+enum class PhaseAction : std::uint8_t { Rest, Grow, Mitosis, Cytokinesis };
+
+struct CyclePhase {
+  std::string name;
+  PhaseAction action = PhaseAction::Rest;
+  double mean = 0.0, sd = 0.0;  // duration ~ N(mean, sd^2) truncated to > 0 (s)
+  int next = 0;                 // index of the phase that follows
+};
+
+struct CycleModel {
+  std::vector<CyclePhase> phases;
+  int start = 0;  // phase a cell is in when the cycle begins
+};
+
+// Checks the model: names unique, every `next` valid, a mitosis phase followed by a cytokinesis
+// phase and every cytokinesis phase preceded by a mitosis one, durations mean > 0, sd >= 0.
+// Throws InputError naming `where` (the scenario table) and the offending entry.
+void validate(const CycleModel& m, const std::string& where);
+
+// A phase duration: mean + sd g with g standard normal, redrawn (sub-counter 1, 2, ...) until
+// positive. Keyed by the caller (seed, stream, cell, phase entry), so reproducible anywhere.
+double draw_duration(const CyclePhase& p, const rng::Key& key);
+
+// Division (M2): for each SCE position, 1 when it is nearer to nucleus b than to nucleus a
+// (distances as given: minimum-image vectors to a and to b), else 0.
+std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b);
+
+// Makes both sides of a split connected where it can: a piece of a side (elements linked within
+// `link`) that is not the side's largest and touches the other side joins it, the smallest piece
+// first, until none is left. Positions relative to any common point.
+void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link);
+
+// What a daughter inherits from its mother at cytokinesis, declared in one place:
+//   type       the mother's (the daughter is the same kind of cell)
+//   polarity   the mother's vector (its sign is refreshed by the polarity process)
+//   elongation 0 (unknown until the shape is fitted again)
+//   phase      the mother's (both are in cytokinesis; the cycle process then draws fresh timers
+//              for each, keyed by its own id: the daughters' cycles are independent)
+//   elements   0: the split moves them (Engine::move_to_cell)
+// Future per-cell state (juxtacrine signals) is copied here too.
+Cell daughter_of(const Cell& mother);
+
+}  // namespace sempp::cell

@@ -1,0 +1,433 @@
+#include "sempp/sim/processes/cell_cycle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+#include "sempp/cell/anatomy.hpp"
+#include "sempp/cell/cycle.hpp"
+#include "sempp/core/bytes.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/potentials/scaling.hpp"
+#include "sempp/integrate/rng.hpp"
+#include "sempp/sim/processes/common.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp {
+
+namespace {
+
+using cell::PhaseAction;
+
+PhaseAction action_of(const std::string& name) {
+  if (name == "grow") return PhaseAction::Grow;
+  if (name == "mitosis") return PhaseAction::Mitosis;
+  if (name == "cytokinesis") return PhaseAction::Cytokinesis;
+  return PhaseAction::Rest;
+}
+
+// The cycle of [processes.cell_cycle]: parallel lists phases / actions / mean / sd / next.
+cell::CycleModel cycle_model(const ProcessConfig& c) {
+  const std::string where = "processes.cell_cycle";
+  const auto& names = std::get<std::vector<std::string>>(c.at("phases"));
+  const auto& actions = std::get<std::vector<std::string>>(c.at("actions"));
+  const auto& mean = std::get<std::vector<double>>(c.at("mean"));
+  const auto& sd = std::get<std::vector<double>>(c.at("sd"));
+  const auto& next = std::get<std::vector<std::string>>(c.at("next"));
+  const std::size_t n = names.size();
+  for (const auto& [key, size] : {std::pair{"actions", actions.size()}, {"mean", mean.size()}, {"sd", sd.size()},
+                                  {"next", next.size()}})
+    if (size != n)
+      throw InputError(where + "." + key + ": " + std::to_string(size) + " entries, one per phase (" +
+                       std::to_string(n) + ") expected");
+  auto index = [&](const std::string& name, const std::string& key) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InputError(where + "." + key + ": \"" + name + "\" is not one of the phases");
+    return static_cast<int>(it - names.begin());
+  };
+  cell::CycleModel m;
+  for (std::size_t k = 0; k < n; ++k)
+    m.phases.push_back({names[k], action_of(actions[k]), mean[k], sd[k], index(next[k], "next")});
+  m.start = index(std::get<std::string>(c.at("start")), "start");
+  cell::validate(m, where);
+  return m;
+}
+
+class CellCycle final : public Process {
+ public:
+  CellCycle(const ProcessConfig& c, Simulation& sim)
+      : model_(cycle_model(c)),
+        types_(acting_types(c, sim.scenario(), "cell_cycle")),
+        swelling_(config_number(c, "swelling", 1.1)),
+        centre_fraction_(config_number(c, "growth_centre_fraction", 1.0)),
+        spindle_(config_number(c, "spindle_force", 100.0)),
+        centering_(config_number(c, "centering_force", 10.0)) {
+    if (model_.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
+  }
+
+  void begin_stage(Simulation& sim) override {
+    Engine& e = sim.engine();
+    for (CellId c = 0; c < e.cells.size(); ++c)
+      if (e.cells[c].alive && types_[e.cells[c].type] && !timers_.count(c)) {
+        Timer& tr = timers_[c];
+        tr.born = e.time();
+        enter(sim, c, model_.start);
+      }
+  }
+
+  void step(Simulation& sim) override {
+    Engine& e = sim.engine();
+    const double t = e.time();
+    std::vector<CellId> growing, ending;
+    for (const auto& [c, tr] : timers_) {
+      if (!e.cells[c].alive) continue;
+      if (model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.sce_at_start &&
+          t >= tr.start + tr.grown * grow_interval(tr) - 1e-9)
+        growing.push_back(c);
+      if (t >= tr.start + tr.duration - 1e-9) ending.push_back(c);
+    }
+    if (!growing.empty()) grow(sim, growing);
+    for (CellId c : ending) enter(sim, c, model_.phases[timers_.at(c).phase].next);
+    drive_nuclei(sim);
+  }
+
+  std::string save() const override {
+    ByteWriter w;
+    w.put(divisions_), w.put(static_cast<std::uint64_t>(timers_.size()));
+    for (const auto& [c, tr] : timers_) w.put(c), w.put(tr);
+    return std::move(w.bytes());
+  }
+  void load(std::string_view in) override {
+    ByteReader r(in, "cell_cycle state");
+    divisions_ = r.get<std::uint64_t>();
+    timers_.clear();
+    for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
+      const auto c = r.get<CellId>();
+      timers_[c] = r.get<Timer>();
+    }
+  }
+
+  void observe(const Simulation& sim, Observation& o) const override {
+    const Engine& e = sim.engine();
+    const ElementStore& s = e.elements;
+    std::vector<std::uint32_t> sce(e.cells.size(), 0);
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && s.kind[i] == ElementKind::Sce) ++sce[s.cell[i]];
+    std::vector<double> in_phase(model_.phases.size(), 0.0);
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0, sum = 0.0, volume = 0.0;
+    const int dim = e.config().box.dim;
+    for (const auto& [c, tr] : timers_) {
+      if (!e.cells[c].alive) continue;
+      in_phase[tr.phase] += 1.0;
+      const double n = sce[c];
+      lo = std::min(lo, n), hi = std::max(hi, n), sum += n;
+      // Eq. 6: N elements of spacing r_eq fill the cell at packing density p_d.
+      const double r_eq = sim.scaled()[e.cells[c].type].r_eq;
+      const double element = (dim == 3 ? std::numbers::pi / 6.0 * r_eq * r_eq * r_eq : std::numbers::pi / 4.0 * r_eq * r_eq) /
+                             potentials::packing_density(dim);
+      volume += n * element;
+    }
+    const double cells = std::accumulate(in_phase.begin(), in_phase.end(), 0.0);
+    for (std::size_t k = 0; k < model_.phases.size(); ++k) o.add_system("phase_" + model_.phases[k].name, in_phase[k]);
+    o.add_system("divisions", static_cast<double>(divisions_));
+    o.add_system("sce_per_cell_min", cells > 0 ? lo : 0.0);
+    o.add_system("sce_per_cell_mean", cells > 0 ? sum / cells : 0.0);
+    o.add_system("sce_per_cell_max", hi);
+    o.add_system(dim == 3 ? "mean_cell_volume" : "mean_cell_area", cells > 0 ? volume / cells : 0.0);
+    auto timer = [&](CellId c) -> const Timer* {
+      const auto it = timers_.find(c);
+      return it == timers_.end() ? nullptr : &it->second;
+    };
+    o.add_cell_column("phase", [&](CellId c) { return timer(c) ? static_cast<double>(timer(c)->phase) : -1.0; });
+    o.add_cell_column("generation", [&](CellId c) { return timer(c) ? static_cast<double>(timer(c)->generation) : 0.0; });
+    o.add_cell_column("born", [&](CellId c) { return timer(c) ? timer(c)->born : 0.0; });
+    o.add_cell_column("division_axis_x", [&](CellId c) { return timer(c) ? timer(c)->axis.x : 0.0; });
+    o.add_cell_column("division_axis_y", [&](CellId c) { return timer(c) ? timer(c)->axis.y : 0.0; });
+    if (dim == 3) o.add_cell_column("division_axis_z", [&](CellId c) { return timer(c) ? timer(c)->axis.z : 0.0; });
+  }
+
+ private:
+  struct Timer {
+    std::int32_t phase = 0;
+    std::uint32_t entries = 0;      // phases entered so far: the counter of the duration draws
+    double start = 0.0, duration = 0.0;
+    std::uint32_t sce_at_start = 0;  // grow: SCEs when the phase began; it inserts as many
+    std::uint32_t grown = 0;
+    ElementId first_nucleus = 0, second_nucleus = 0;  // mitosis: the spindle poles; the second goes to
+                                                      // the daughter (0: no spindle to drive)
+    Vec3 spindle_axis{};            // drawn at M1 start: the poles' axis while they coincide
+    CellId daughter = 0;            // cytokinesis: the cell split off
+    double born = 0.0;              // start of the division that made the cell (founders: cycle start)
+    std::uint32_t generation = 0;
+    Vec3 axis{};                    // unit vector from the mother's nucleus to the daughter's
+  };
+
+  static double grow_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.sce_at_start); }
+
+  void enter(Simulation& sim, CellId c, int phase) {
+    Engine& e = sim.engine();
+    Timer& tr = timers_[c];
+    if (tr.second_nucleus != 0 && model_.phases[tr.phase].action == PhaseAction::Cytokinesis) {
+      for (Slot i = 0; i < e.elements.slots(); ++i)  // the spindle is gone
+        if (e.elements.id[i] == tr.first_nucleus || e.elements.id[i] == tr.second_nucleus)
+          e.set_external_force(i, Vec3{});
+      tr.first_nucleus = tr.second_nucleus = 0;
+    }
+    tr.phase = phase;
+    tr.start = e.time();
+    tr.duration = cell::draw_duration(model_.phases[phase],
+                                      {sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c});
+    ++tr.entries;
+    e.cells[c].phase = static_cast<std::int8_t>(phase);
+    switch (model_.phases[phase].action) {
+      case PhaseAction::Rest: break;
+      case PhaseAction::Grow: {
+        tr.grown = 0;
+        tr.sce_at_start = static_cast<std::uint32_t>(sce_members(e.elements, {c}, false).at(c).size());
+        break;
+      }
+      case PhaseAction::Mitosis: begin_mitosis(sim, c, tr); break;
+      case PhaseAction::Cytokinesis: divide(sim, c, tr); break;
+    }
+  }
+
+  // I: one random SCE (among the growth_centre_fraction nearest the nucleus, or the centroid
+  // without one) duplicated every
+  // T_I / N0 at its position, phi ramped over T_p = T_I / N0, N0 times.
+  void grow(Simulation& sim, const std::vector<CellId>& due) {
+    Engine& e = sim.engine();
+    const ElementStore& s = e.elements;
+    const auto members = sce_members(s, due, false);
+    const auto shapes = centre_fraction_ < 1.0 ? cell::fit_shapes(s, e.cells.size(), e.config().box)
+                                               : std::vector<cell::Shape>{};
+    for (CellId c : due) {
+      Timer& tr = timers_.at(c);
+      std::vector<Slot> pool;
+      for (Slot i : members.at(c))
+        if (s.phi_state[i] != PhiState::Depolymerizing) pool.push_back(i);
+      if (pool.empty()) continue;
+      if (centre_fraction_ < 1.0) {
+        const Slot nucleus = nucleus_of(s, c);
+        const Vec3 centre = nucleus != kNoSlot ? s.position[nucleus] : shapes[c].centroid;
+        const auto keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(centre_fraction_ * static_cast<double>(pool.size()))));
+        auto d2 = [&](Slot i) { return norm2(e.config().box.minimum_image(s.position[i] - centre)); };
+        std::nth_element(pool.begin(), pool.begin() + (keep - 1), pool.end(),
+                         [&](Slot a, Slot b) { return d2(a) < d2(b) || (d2(a) == d2(b) && s.id[a] < s.id[b]); });
+        pool.resize(keep);
+        std::sort(pool.begin(), pool.end(), [&](Slot a, Slot b) { return s.id[a] < s.id[b]; });
+      }
+      const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Growth, e.step_index(), c});
+      const auto k = std::min(pool.size() - 1, static_cast<std::size_t>(u[0] * static_cast<double>(pool.size())));
+      e.insert_copy(pool[k], grow_interval(tr));
+      ++tr.grown;
+    }
+  }
+
+  // Forces on the nuclei of cycling cells, refreshed every 0.05 s (they hold until set again):
+  //  - M1 and M2: the two nuclei are the poles of the mitotic spindle (Sec. 4.3), held at
+  //    y_c -+ (L/2) u, L = R_a + R_b (touching), about the centroid y_c of the dividing cell's
+  //    SCEs along the poles' axis u: a spring on each pole, F_k = f_s (u0/r_eq) phi (target_k - y_k) / L;
+  //  - other phases: the nucleus is held at the centroid, F = f_c (u0/r_eq) (y_c - y_n) / R_nuc
+  //    (microtubules centre the nucleus; without it the shifted law lets a nucleus drift to the
+  //    cell's surface, docs/experiments/proliferation.md).
+  // The sum of a cell's nucleus forces is taken back evenly from its SCEs (from both daughters'
+  // during M2), so these forces are internal: the cell's centroid is kept.
+  void drive_nuclei(Simulation& sim) {
+    if (!sim.due_now(0.05)) return;
+    Engine& e = sim.engine();
+    ElementStore& s = e.elements;
+    const Box& box = e.config().box;
+    const std::size_t nc = e.cells.size();
+    // Bodies: a cell, or a dividing pair (the daughter's SCEs counted with the mother's).
+    std::vector<CellId> body(nc);
+    std::iota(body.begin(), body.end(), CellId{0});
+    for (const auto& [c, tr] : timers_)
+      if (tr.second_nucleus != 0 && model_.phases[tr.phase].action == PhaseAction::Cytokinesis) body[tr.daughter] = c;
+    std::vector<Vec3> sum(nc), anchor(nc);
+    std::vector<std::uint32_t> count(nc, 0);
+    std::vector<Slot> nucleus(nc, kNoSlot);
+    std::map<ElementId, Slot> poles;
+    for (Slot i = 0; i < s.slots(); ++i) {
+      if (!s.alive(i)) continue;
+      const CellId b = body[s.cell[i]];
+      if (s.kind[i] == ElementKind::Nucleus) {
+        nucleus[s.cell[i]] = i;
+        poles[s.id[i]] = i;
+        continue;
+      }
+      if (count[b] == 0) anchor[b] = s.position[i];
+      sum[b] += box.minimum_image(s.position[i] - anchor[b]);
+      ++count[b];
+    }
+    std::vector<Vec3> total(nc);  // force on the body's nuclei, to be taken back from its SCEs
+    for (const auto& [c, tr] : timers_) {
+      if (!e.cells[c].alive || count[c] == 0 || nucleus[c] == kNoSlot) continue;
+      const Vec3 centroid = anchor[c] + (1.0 / count[c]) * sum[c];
+      const potentials::ScaledParams& p = sim.scaled()[e.cells[c].type];
+      const PhaseAction act = model_.phases[tr.phase].action;
+      if (tr.second_nucleus != 0 && (act == PhaseAction::Mitosis || act == PhaseAction::Cytokinesis)) {
+        const auto a = poles.find(tr.first_nucleus), b = poles.find(tr.second_nucleus);
+        if (a == poles.end() || b == poles.end()) continue;
+        const Slot na = a->second, nb = b->second;
+        const Vec3 ab = box.minimum_image(s.position[nb] - s.position[na]);
+        const Vec3 u = norm(ab) > 1e-3 * s.radius[na] ? (1.0 / norm(ab)) * ab : tr.spindle_axis;
+        const double L = s.radius[na] + s.radius[nb];
+        const double k = spindle_ * p.u0 / p.r_eq * s.phi[nb] / L;  // N/m
+        const Vec3 fa = k * box.minimum_image(centroid - 0.5 * L * u - s.position[na]);
+        const Vec3 fb = k * box.minimum_image(centroid + 0.5 * L * u - s.position[nb]);
+        e.set_external_force(na, fa), e.set_external_force(nb, fb);
+        total[c] += fa + fb;
+      } else if (centering_ > 0.0 && body[c] == c) {
+        const Slot n = nucleus[c];
+        const Vec3 f = centering_ * p.u0 / (p.r_eq * s.radius[n]) * box.minimum_image(centroid - s.position[n]);
+        e.set_external_force(n, f);
+        total[c] += f;
+      }
+    }
+    for (Slot i = 0; i < s.slots(); ++i) {
+      if (!s.alive(i) || s.kind[i] != ElementKind::Sce) continue;
+      const CellId b = body[s.cell[i]];
+      if (timers_.count(b)) e.set_external_force(i, (-1.0 / count[b]) * total[b]);
+    }
+  }
+
+  static Slot nucleus_of(const ElementStore& s, CellId c, ElementId not_this = std::numeric_limits<ElementId>::max()) {
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && s.cell[i] == c && s.kind[i] == ElementKind::Nucleus && s.id[i] != not_this) return i;
+    return kNoSlot;
+  }
+
+  // M1: the nucleus drops to phi = 0 and a second one is inserted at its position; both ramp to
+  // 1 over T_M1 and push apart; the SCEs swell to phi_s over T_M1.
+  void begin_mitosis(Simulation& sim, CellId c, Timer& tr) {
+    Engine& e = sim.engine();
+    const Slot n = nucleus_of(e.elements, c);
+    if (n == kNoSlot)
+      throw InputError("processes.cell_cycle: cell " + std::to_string(c) +
+                       " enters mitosis without a nucleus; run the nucleus process in an earlier stage");
+    ElementInit copy;
+    copy.position = e.elements.position[n];
+    copy.cell = c;
+    copy.kind = ElementKind::Nucleus;
+    copy.radius = e.elements.radius[n];
+    copy.drag = e.elements.drag[n];
+    copy.phi = 0.0;
+    e.elements.phi[n] = 0.0;
+    e.elements.start_ramp(n, PhaseRamp, 1.0, e.time(), tr.duration);
+    const Slot m = e.add_element(copy);
+    e.elements.start_ramp(m, PhaseRamp, 1.0, e.time(), tr.duration);
+    tr.first_nucleus = e.elements.id[n], tr.second_nucleus = e.elements.id[m];
+    const auto g = rng::normals({sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c}, 1);
+    tr.spindle_axis = {g[0], g[1], e.config().box.dim == 3 ? g[2] : 0.0};
+    tr.spindle_axis *= 1.0 / norm(tr.spindle_axis);
+    ramp_sces(e, c, swelling_, tr.duration);
+  }
+
+  // M2: every SCE goes with its nearer nucleus; the second nucleus's side becomes the daughter.
+  // Pieces of a side cut off from the rest of it (a bent cell in a crowd) go to the other side,
+  // so both daughters are connected (elements linked within 1.5 r_eq, times the pair factor
+  // phi_s^2 of the swollen cell).
+  void divide(Simulation& sim, CellId c, Timer& tr) {
+    Engine& e = sim.engine();
+    ElementStore& s = e.elements;
+    const Box& box = e.config().box;
+    Slot b = kNoSlot;
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && s.id[i] == tr.second_nucleus) b = i;
+    const Slot a = nucleus_of(s, c, tr.second_nucleus);
+    if (a == kNoSlot || b == kNoSlot) throw RuntimeError("cell_cycle: cell " + std::to_string(c) + " lost a nucleus in mitosis");
+    const CellId d = e.cells.add(cell::daughter_of(e.cells[c]));
+    const std::vector<Slot> sces = sce_members(s, {c}, false).at(c);
+    std::vector<Vec3> to_a, to_b;
+    for (Slot i : sces) {
+      to_a.push_back(box.minimum_image(s.position[i] - s.position[a]));
+      to_b.push_back(box.minimum_image(s.position[i] - s.position[b]));
+    }
+    auto side = cell::nearer_to_b(to_a, to_b);
+    cell::join_fragments(to_a, side, 1.5 * swelling_ * swelling_ * sim.scaled()[e.cells[c].type].r_eq);
+    e.move_to_cell(b, d);
+    for (std::size_t k = 0; k < sces.size(); ++k)
+      if (side[k]) e.move_to_cell(sces[k], d);
+    const Vec3 ab = box.minimum_image(s.position[b] - s.position[a]);
+    ++divisions_;
+    tr.born = e.time();
+    ++tr.generation;
+    tr.axis = norm(ab) > 0 ? (1.0 / norm(ab)) * ab : Vec3{};
+    tr.daughter = d;
+    Timer daughter = tr;
+    daughter.entries = 1;  // its draws: keyed by its own id
+    daughter.first_nucleus = daughter.second_nucleus = 0;  // the mother drives the spindle
+    timers_[d] = daughter;
+    ramp_sces(e, c, 1.0, tr.duration);
+    ramp_sces(e, d, 1.0, tr.duration);
+  }
+
+  // Ramps phi of the cell's SCEs (not those being removed) to `to` over `duration`.
+  static void ramp_sces(Engine& e, CellId c, double to, double duration) {
+    const auto members = sce_members(e.elements, {c}, false);
+    for (Slot i : members.at(c))
+      if (e.elements.phi_state[i] != PhiState::Depolymerizing) e.elements.start_ramp(i, PhaseRamp, to, e.time(), duration);
+  }
+
+  static constexpr PhiState PhaseRamp = PhiState::Polymerizing;  // F_p1 (swelling, nucleus growth)
+
+  cell::CycleModel model_;
+  std::vector<bool> types_;
+  double swelling_, centre_fraction_, spindle_, centering_;
+  std::map<CellId, Timer> timers_;
+  std::uint64_t divisions_ = 0;
+};
+
+}  // namespace
+
+ProcessInfo cell_cycle_process_info() {
+  ProcessInfo info;
+  info.name = "cell_cycle";
+  info.doc = "Proliferation (Sec. 4.3, Fig. 15): each cell of the listed types runs the cycle given as data "
+             "(default G0 -> I -> M1 -> M2 -> G0), each phase lasting a time drawn from N(mean, sd^2) truncated to "
+             "> 0 per cell and phase. grow (I) duplicates random SCEs every T_I/N0 until the count doubles; "
+             "mitosis (M1) replaces the nucleus by two ramping up and swells the SCEs to phi_s; cytokinesis (M2) "
+             "splits the cell by nearest nucleus (the daughter gets a new id) and reverts the swelling. Needs a "
+             "nucleus in every cycling cell (the nucleus process, in an earlier stage).";
+  auto strings = [](std::string name, std::vector<std::string> def, std::string doc, std::vector<std::string> choices = {}) {
+    KeySpec k = key_spec(std::move(name), ValueKind::Strings, "", std::move(doc));
+    k.default_value = std::move(def);
+    k.choices = std::move(choices);
+    return k;
+  };
+  auto numbers = [](std::string name, std::vector<double> def, std::string doc) {
+    KeySpec k = key_spec(std::move(name), ValueKind::Numbers, "s", std::move(doc));
+    k.default_value = std::move(def);
+    return k;
+  };
+  KeySpec start = key_spec("start", ValueKind::String, "", "the phase a cell is in when the cycle begins");
+  start.default_value = std::string("G0");
+  KeySpec swelling = key_spec("swelling", ValueKind::Number, "", "phi_s, SCE phi reached over mitosis (> 1 swells)");
+  swelling.default_value = 1.1, swelling.min = 0.0, swelling.min_exclusive = true;
+  KeySpec centre = key_spec("growth_centre_fraction", ValueKind::Number, "",
+                            "grow: duplicate only among this fraction of the SCEs nearest the nucleus (the centroid without one)");
+  centre.default_value = 1.0, centre.min = 0.0, centre.min_exclusive = true, centre.max = 1.0;
+  KeySpec types = key_spec("types", ValueKind::Strings, "", "cell types that proliferate (default: all)");
+  KeySpec spindle = key_spec("spindle_force", ValueKind::Number, "u0/r_eq",
+                             "f_s, M1 and M2: the mitotic spindle holds the nuclei R_a + R_b apart about the cell centroid, a spring of f_s phi u0/r_eq per R_a + R_b (docs/model.md); 0: none");
+  spindle.default_value = 100.0, spindle.min = 0.0;
+  KeySpec centering = key_spec("centering_force", ValueKind::Number, "u0/r_eq",
+                               "f_c, outside M1 and M2: a spring of f_c u0/r_eq per R_nuc holds the nucleus at the "
+                               "cell centroid (docs/model.md); 0: none");
+  centering.default_value = 10.0, centering.min = 0.0;
+  info.keys = {strings("phases", {"G0", "I", "M1", "M2"}, "phase names, in cycle order"),
+               strings("actions", {"rest", "grow", "mitosis", "cytokinesis"}, "what each phase does",
+                       {"rest", "grow", "mitosis", "cytokinesis"}),
+               numbers("mean", {40.0, 60.0, 20.0, 10.0}, "mean duration of each phase"),
+               numbers("sd", {8.0, 6.0, 2.0, 1.0}, "standard deviation of each phase's duration"),
+               strings("next", {"I", "M1", "M2", "G0"}, "the phase that follows each phase"),
+               start, swelling, centre, spindle, centering, types};
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<CellCycle>(c, sim);
+  };
+  return info;
+}
+
+}  // namespace sempp

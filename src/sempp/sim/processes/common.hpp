@@ -1,0 +1,23 @@
+#pragma once
+// Helpers shared by the process modules: which cell types a process acts on, companion checks,
+// and the cells' live SCEs.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sempp/core/element_store.hpp"
+#include "sempp/sim/process.hpp"
+
+namespace sempp {
+
+// Cell types a process acts on: the names in its `types` key, or all when absent.
+std::vector<bool> acting_types(const ProcessConfig& c, const Scenario& sc, const std::string& process);
+
+// Every stage that runs `process` also runs `needed` (InputError otherwise).
+void require_companion(const Scenario& sc, const std::string& process, const std::string& needed);
+
+// The live SCEs of every cell in `wanted`; with steady_only, those not in a phi ramp.
+std::map<CellId, std::vector<Slot>> sce_members(const ElementStore& s, const std::vector<CellId>& wanted,
+                                                bool steady_only);
+
+}  // namespace sempp
