@@ -58,6 +58,13 @@ void run_each_step(Simulation& sim, std::function<void(const Simulation&)> each)
   sim.run(o);
 }
 
+double value_of(const Observation& o, const std::string& name) {
+  for (const auto& [n, v] : o.system)
+    if (n == name) return v;
+  ADD_FAILURE() << "no observable " << name;
+  return 0.0;
+}
+
 // Pieces of a point set linked within `link` (open boundaries).
 int pieces(const std::vector<Vec3>& x, double link) {
   std::vector<std::size_t> root(x.size());
@@ -192,12 +199,14 @@ struct DivisionRecord {
 // Runs a scenario and inspects every division in the step it happens: the mother's SCE ids of the
 // step before against the two cells' ids after. Linked: within 1.5 r_eq times the swollen pair
 // factor phi_s^2 (phi_s = 1.1 in the scenarios).
-std::vector<DivisionRecord> divisions(Simulation& sim, double link_r_eq = 1.5 * 1.1 * 1.1) {
+std::vector<DivisionRecord> divisions(Simulation& sim, double link_r_eq = 1.5 * 1.1 * 1.1,
+                                       std::function<void(const Simulation&)> also = {}) {
   std::vector<DivisionRecord> out;
   std::map<CellId, std::set<ElementId>> before;
   std::map<ElementId, Vec3> before_position;
   std::size_t cells_before = sim.engine().cells.size();
   run_each_step(sim, [&](const Simulation& s) {
+    if (also) also(s);
     const Engine& e = s.engine();
     const ElementStore& st = e.elements;
     if (e.cells.size() != cells_before) {  // new cells appeared: compare with their mothers
@@ -263,14 +272,179 @@ TEST(Division, ProliferationIn3DConservesElementsAndMakesTwoConnectedCells) {
     auto sim = load("proliferation_3d", {"system.seed=" + std::to_string(seed), "stages.cycle.duration=92"});
     const auto r = divisions(*sim);
     EXPECT_EQ(r.size(), 1u) << "seed " << seed;
+    for (const DivisionRecord& d : r) EXPECT_EQ(d.mother_sces, 2u * 190u);  // 200 - 10 for the nucleus, doubled in I
     all.insert(all.end(), r.begin(), r.end());
   }
   expect_clean_divisions(all, "proliferation_3d, 4 seeds");
 }
 
-TEST(Division, ColonyIn2DEveryDivisionIsClean) {
-  auto sim = load("colony_2d", {"stages.proliferate.duration=350"});
-  const auto r = divisions(*sim);
+TEST(Division, ColonyIn2DEveryDivisionIsCleanAndCellsStayInSize) {
+  // growth_target = type: with the paper's doubling a daughter of an unequal split doubles its own
+  // count, so the extremes drift (measured: 228 SCEs = 2.07 N after a 0.80 split; docs).
+  auto sim = load("colony_2d", {"stages.proliferate.duration=350", "processes.cell_cycle.growth_target=type"});
+  const double n = sim->scenario().types[0].elements;  // N, the nucleus included
+  std::vector<double> lo, hi, mean;
+  const auto r = divisions(*sim, 1.5 * 1.1 * 1.1, [&](const Simulation& s) {
+    if (s.stage() != 1 || s.stage_step() % 1000 != 0) return;
+    const Observation o = s.observe();
+    lo.push_back(value_of(o, "sce_per_cell_min")), hi.push_back(value_of(o, "sce_per_cell_max"));
+    mean.push_back(value_of(o, "sce_per_cell_mean"));
+  });
   EXPECT_GE(r.size(), 7u);  // three generations
   expect_clean_divisions(r, "colony_2d, 350 s");
+  const double smallest = *std::min_element(lo.begin(), lo.end()), largest = *std::max_element(hi.begin(), hi.end());
+  const double average = std::accumulate(mean.begin(), mean.end(), 0.0) / static_cast<double>(mean.size());
+  std::printf("SCEs per cell over the run: %.0f to %.0f (%.2f N to %.2f N, N = %.0f), mean over time %.2f N "
+              "(%.0f at the start)\n",
+              smallest, largest, smallest / n, largest / n, n, average / n, mean.front());
+  EXPECT_GE(smallest, 0.7 * n);
+  EXPECT_LE(largest, 2.0 * n);
+  // Over the cycles the count averages between the SCEs a cell starts with (N less those the nucleus
+  // displaced) and twice that.
+  EXPECT_GE(average, mean.front());
+  EXPECT_LE(average, 2.0 * mean.front());
+}
+
+// ---------------------------------------------------------------- colonies
+
+namespace {
+
+double cell_column(const Observation& o, const Observation::CellRow& row, const std::string& name) {
+  for (std::size_t k = 0; k < o.cell_columns.size(); ++k)
+    if (o.cell_columns[k] == name) return row.extra[k];
+  ADD_FAILURE() << "no cell column " << name;
+  return 0.0;
+}
+
+// The phases' durations of the statistics colony: the colony_2d cycle four times faster, G0 more
+// variable (mean, sd in s).
+constexpr double kMean[4] = {5.0, 15.0, 5.0, 2.5}, kSd[4] = {2.5, 1.5, 0.5, 0.25};
+
+// Expected number of cells over time (step 1 s) of the branching process with these phase
+// durations, by Monte Carlo of the timers alone (std::mt19937_64, independent of sempp's
+// generator): the founder runs G0, I, M1 and divides; at a division both daughters share the M2
+// just drawn, then each draws its own G0, I, M1 before dividing again.
+std::vector<double> branching_expectation(double t_end, int runs) {
+  std::mt19937_64 gen(12345);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto draw = [&](int k) {
+    for (;;)
+      if (const double d = kMean[k] + kSd[k] * g(gen); d > 0) return d;
+  };
+  const auto bins = static_cast<std::size_t>(t_end) + 1;
+  std::vector<double> mean(bins, 0.0);
+  for (int r = 0; r < runs; ++r) {
+    std::vector<double> births;                          // division times
+    std::vector<double> pending{draw(0) + draw(1) + draw(2)};  // next division of each cell
+    while (!pending.empty()) {
+      const double t = pending.back();
+      pending.pop_back();
+      if (t > t_end) continue;
+      births.push_back(t);
+      const double m2 = draw(3);
+      for (int daughter = 0; daughter < 2; ++daughter) pending.push_back(t + m2 + draw(0) + draw(1) + draw(2));
+    }
+    for (std::size_t b = 0; b < bins; ++b)
+      mean[b] += 1.0 + static_cast<double>(std::count_if(births.begin(), births.end(),
+                                                         [&](double t) { return t <= static_cast<double>(b); }));
+  }
+  for (double& m : mean) m /= runs;
+  return mean;
+}
+
+}  // namespace
+
+TEST(Colony, CycleTimesAndCellCountFollowTheConfiguredDistributions) {
+  // Small cells (38 SCEs) so that 64 cells and more are reached in a few minutes of CPU; the
+  // timers do not depend on the cells' size.
+  auto fmt = [](const double* v) {
+    return "[" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " + std::to_string(v[2]) + ", " +
+           std::to_string(v[3]) + "]";
+  };
+  const double t_end = 190.0;
+  auto sim = load("colony_2d", {"cell_types.cell.elements=40", "stages.proliferate.duration=" + std::to_string(t_end),
+                                "processes.cell_cycle.mean=" + fmt(kMean), "processes.cell_cycle.sd=" + fmt(kSd)});
+  std::map<CellId, double> born;
+  std::vector<double> cycle, count;
+  run_each_step(*sim, [&](const Simulation& s) {
+    if (s.stage() != 1 || s.stage_step() % 1000 != 0) return;  // every second of the cycle stage
+    const Observation o = s.observe();
+    count.push_back(value_of(o, "cells"));
+    for (const auto& row : o.cells) {
+      const double b = cell_column(o, row, "born"), gen = cell_column(o, row, "generation");
+      const auto it = born.find(row.cell);
+      if (it != born.end() && b != it->second && gen >= 2) cycle.push_back(b - it->second);  // a full cycle
+      born[row.cell] = b;
+    }
+  });
+  // Cycle time: M2 + G0 + I + M1, each truncated normal (truncation shifts G0 by < 0.3 %).
+  double mu = 0, var = 0;
+  for (int k = 0; k < 4; ++k) mu += kMean[k], var += kSd[k] * kSd[k];
+  const double m = std::accumulate(cycle.begin(), cycle.end(), 0.0) / static_cast<double>(cycle.size());
+  double v = 0;
+  for (double c : cycle) v += (c - m) * (c - m);
+  const double sd = std::sqrt(v / static_cast<double>(cycle.size() - 1));
+  std::printf("%zu cycles: mean %.2f s (configured %.2f), sd %.2f s (configured %.2f)\n", cycle.size(), m, mu, sd,
+              std::sqrt(var));
+  ASSERT_GE(cycle.size(), 40u);
+  EXPECT_NEAR(m, mu, 0.05 * mu);
+  EXPECT_NEAR(sd, std::sqrt(var), 0.25 * std::sqrt(var));
+  // Cell count against the branching process, from 8 expected cells to the end.
+  const auto expected = branching_expectation(t_end, 4000);
+  double sum2 = 0, worst = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < count.size() && k < expected.size(); ++k) {
+    if (expected[k] < 8) continue;
+    const double rel = count[k] / expected[k] - 1.0;
+    sum2 += rel * rel, worst = std::max(worst, std::abs(rel)), ++n;
+  }
+  const double rms = std::sqrt(sum2 / static_cast<double>(n));
+  std::printf("cells at the end %.0f (expected %.1f); from 8 expected cells on, %zu s compared: rms deviation %.1f %%, "
+              "largest %.1f %%\n",
+              count.back(), expected[count.size() - 1], n, 100 * rms, 100 * worst);
+  EXPECT_GE(count.back(), 64.0);
+  EXPECT_LE(worst, 0.15);
+}
+
+TEST(Colony, SameRunAtAnyThreadCountAndAfterAResume) {
+  // The fast small-cell colony, 60 s (divisions, spindles, growth), checkpoints every 20 s.
+  auto fmt = [](const double* v) {
+    return "[" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " + std::to_string(v[2]) + ", " +
+           std::to_string(v[3]) + "]";
+  };
+  const std::vector<std::string> o = {"cell_types.cell.elements=40", "stages.proliferate.duration=60",
+                                      "processes.cell_cycle.mean=" + fmt(kMean), "processes.cell_cycle.sd=" + fmt(kSd),
+                                      "output.checkpoint_interval=20"};
+  auto final_state = [&](int threads, bool resume) {
+    omp_set_num_threads(threads);
+    auto sim = load("colony_2d", o);
+    if (resume) {
+      struct Cut : RunObserver {
+        std::string saved;
+        void checkpoint(const Simulation& s) override {
+          if (s.stage() == 1 && s.stage_step() == 40000) saved = s.save_state();
+        }
+      } cut;
+      sim->run(cut);
+      auto again = load("colony_2d", o);
+      again->load_state(cut.saved);
+      RunObserver none;
+      again->run(none);
+      sim = std::move(again);
+    } else {
+      RunObserver none;
+      sim->run(none);
+    }
+    std::map<ElementId, std::pair<Vec3, CellId>> out;
+    const ElementStore& st = sim->engine().elements;
+    for (Slot i = 0; i < st.slots(); ++i)
+      if (st.alive(i)) out[st.id[i]] = {st.position[i], st.cell[i]};
+    return std::pair{out, sim->engine().cells.size()};
+  };
+  const auto one = final_state(1, false), two = final_state(2, false), resumed = final_state(2, true);
+  omp_set_num_threads(omp_get_num_procs());
+  std::printf("%zu cells, %zu elements after 60 s\n", one.second, one.first.size());
+  EXPECT_GE(one.second, 4u);
+  EXPECT_TRUE(one == two) << "1 vs 2 threads";
+  EXPECT_TRUE(one == resumed) << "resumed at 40 s";
 }

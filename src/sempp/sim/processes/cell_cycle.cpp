@@ -63,12 +63,23 @@ class CellCycle final : public Process {
         swelling_(config_number(c, "swelling", 1.1)),
         centre_fraction_(config_number(c, "growth_centre_fraction", 1.0)),
         spindle_(config_number(c, "spindle_force", 100.0)),
-        centering_(config_number(c, "centering_force", 10.0)) {
+        centering_(config_number(c, "centering_force", 10.0)),
+        to_type_(std::get<std::string>(c.at("growth_target")) == "type") {
     if (model_.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
   }
 
   void begin_stage(Simulation& sim) override {
     Engine& e = sim.engine();
+    if (reference_.empty()) {  // SCEs per cell of each type when the cycle begins (the first cell's)
+      reference_.assign(sim.scenario().types.size(), 0);
+      const auto sce = sce_members(e.elements, [&] {
+        std::vector<CellId> all(e.cells.size());
+        std::iota(all.begin(), all.end(), CellId{0});
+        return all;
+      }(), false);
+      for (CellId c = static_cast<CellId>(e.cells.size()); c-- > 0;)
+        if (e.cells[c].alive) reference_[e.cells[c].type] = static_cast<std::uint32_t>(sce.at(c).size());
+    }
     for (CellId c = 0; c < e.cells.size(); ++c)
       if (e.cells[c].alive && types_[e.cells[c].type] && !timers_.count(c)) {
         Timer& tr = timers_[c];
@@ -83,7 +94,7 @@ class CellCycle final : public Process {
     std::vector<CellId> growing, ending;
     for (const auto& [c, tr] : timers_) {
       if (!e.cells[c].alive) continue;
-      if (model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.sce_at_start &&
+      if (model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions &&
           t >= tr.start + tr.grown * grow_interval(tr) - 1e-9)
         growing.push_back(c);
       if (t >= tr.start + tr.duration - 1e-9) ending.push_back(c);
@@ -95,12 +106,14 @@ class CellCycle final : public Process {
 
   std::string save() const override {
     ByteWriter w;
+    w.put_vector(reference_);
     w.put(divisions_), w.put(static_cast<std::uint64_t>(timers_.size()));
     for (const auto& [c, tr] : timers_) w.put(c), w.put(tr);
     return std::move(w.bytes());
   }
   void load(std::string_view in) override {
     ByteReader r(in, "cell_cycle state");
+    r.get_vector(reference_);
     divisions_ = r.get<std::uint64_t>();
     timers_.clear();
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
@@ -153,7 +166,7 @@ class CellCycle final : public Process {
     std::int32_t phase = 0;
     std::uint32_t entries = 0;      // phases entered so far: the counter of the duration draws
     double start = 0.0, duration = 0.0;
-    std::uint32_t sce_at_start = 0;  // grow: SCEs when the phase began; it inserts as many
+    std::uint32_t insertions = 0;    // grow: elements to insert over the phase
     std::uint32_t grown = 0;
     ElementId first_nucleus = 0, second_nucleus = 0;  // mitosis: the spindle poles; the second goes to
                                                       // the daughter (0: no spindle to drive)
@@ -164,7 +177,7 @@ class CellCycle final : public Process {
     Vec3 axis{};                    // unit vector from the mother's nucleus to the daughter's
   };
 
-  static double grow_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.sce_at_start); }
+  static double grow_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.insertions); }
 
   void enter(Simulation& sim, CellId c, int phase) {
     Engine& e = sim.engine();
@@ -185,7 +198,10 @@ class CellCycle final : public Process {
       case PhaseAction::Rest: break;
       case PhaseAction::Grow: {
         tr.grown = 0;
-        tr.sce_at_start = static_cast<std::uint32_t>(sce_members(e.elements, {c}, false).at(c).size());
+        const auto now = static_cast<std::uint32_t>(sce_members(e.elements, {c}, false).at(c).size());
+        // double: as many as it has; type: up to twice the SCEs its type's cells began the cycle with.
+        const std::uint32_t target = to_type_ ? 2 * reference_[e.cells[c].type] : 2 * now;
+        tr.insertions = target > now ? target - now : 0;
         break;
       }
       case PhaseAction::Mitosis: begin_mitosis(sim, c, tr); break;
@@ -194,8 +210,8 @@ class CellCycle final : public Process {
   }
 
   // I: one random SCE (among the growth_centre_fraction nearest the nucleus, or the centroid
-  // without one) duplicated every
-  // T_I / N0 at its position, phi ramped over T_p = T_I / N0, N0 times.
+  // without one) duplicated at its position every T_I / n, phi ramped over T_p = T_I / n, n times:
+  // n = N0, the SCEs at the start of I (growth_target = double), or up to the type's target.
   void grow(Simulation& sim, const std::vector<CellId>& due) {
     Engine& e = sim.engine();
     const ElementStore& s = e.elements;
@@ -376,6 +392,8 @@ class CellCycle final : public Process {
   cell::CycleModel model_;
   std::vector<bool> types_;
   double swelling_, centre_fraction_, spindle_, centering_;
+  bool to_type_;
+  std::vector<std::uint32_t> reference_;  // growth_target = type: SCEs per cell of each type at the cycle's start
   std::map<CellId, Timer> timers_;
   std::uint64_t divisions_ = 0;
 };
@@ -417,13 +435,18 @@ ProcessInfo cell_cycle_process_info() {
                                "f_c, outside M1 and M2: a spring of f_c u0/r_eq per R_nuc holds the nucleus at the "
                                "cell centroid (docs/model.md); 0: none");
   centering.default_value = 10.0, centering.min = 0.0;
+  KeySpec target = key_spec("growth_target", ValueKind::String, "",
+                            "grow: double = until the SCE count has doubled (the paper); type = until twice the SCEs "
+                            "the type's cells began the cycle with (size regulation)");
+  target.choices = {"double", "type"};
+  target.default_value = std::string("double");
   info.keys = {strings("phases", {"G0", "I", "M1", "M2"}, "phase names, in cycle order"),
                strings("actions", {"rest", "grow", "mitosis", "cytokinesis"}, "what each phase does",
                        {"rest", "grow", "mitosis", "cytokinesis"}),
                numbers("mean", {40.0, 60.0, 20.0, 10.0}, "mean duration of each phase"),
                numbers("sd", {8.0, 6.0, 2.0, 1.0}, "standard deviation of each phase's duration"),
                strings("next", {"I", "M1", "M2", "G0"}, "the phase that follows each phase"),
-               start, swelling, centre, spindle, centering, types};
+               start, swelling, centre, target, spindle, centering, types};
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<CellCycle>(c, sim);
   };
