@@ -3,9 +3,11 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "sempp/cell/anatomy.hpp"
+#include "sempp/integrate/rng.hpp"
 #include "workloads.hpp"
 
 namespace {
@@ -51,6 +53,35 @@ void run_anatomy(benchmark::State& state, int what) {
   state.counters["elements"] = static_cast<double>(e->elements.live());
 }
 
+// A growing system (Sec. 4.3): the Cells1000 workload with `range(2)` insertions per 1,000 steps,
+// each a copy of a random element with phi ramped over 400 steps (a colony's cells of ~150
+// elements duplicating every 0.4 s insert about 0.5 per step per 32,000 elements). Element-steps
+// per second count the live elements of each step; 0 insertions is the static reference.
+void run_growth(benchmark::State& state) {
+  const int L = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  const double rate = static_cast<double>(state.range(2)) / 1000.0;
+  auto e = sempp::bench::fcc_workload(L, true);
+  e->run(20);
+  const auto builds = e->neighbor_list().builds();
+  double element_steps = 0.0, due = 0.0;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    for (due += rate; due >= 1.0; due -= 1.0) {
+      const auto r = sempp::rng::uniforms({7, sempp::rng::Stream::Growth, k++, 0});
+      const auto slots = static_cast<sempp::Slot>(e->elements.slots());
+      auto s = std::min<sempp::Slot>(slots - 1, static_cast<sempp::Slot>(r[0] * slots));
+      while (!e->elements.alive(s)) s = (s + 1) % slots;  // the next live element
+      e->insert_copy(s, 400 * e->dt());
+    }
+    e->step();
+    element_steps += static_cast<double>(e->elements.live());
+  }
+  state.counters["elements"] = static_cast<double>(e->elements.live());
+  state.counters["element_steps_per_s"] = benchmark::Counter(element_steps, benchmark::Counter::kIsRate);
+  state.counters["rebuilds"] = static_cast<double>(e->neighbor_list().builds() - builds);
+}
+
 void BM_OneCell(benchmark::State& state) { run_workload(state, false); }
 void BM_Cells1000(benchmark::State& state) { run_workload(state, true); }
 
@@ -68,6 +99,14 @@ void register_all() {
             ->Iterations(L <= 20 ? 300 : 100)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
+  for (int threads : {1, 2})
+    for (int rate : {0, 500, 2000})
+      benchmark::RegisterBenchmark("Growth", run_growth)
+          ->Args({20, threads, rate})
+          ->ArgNames({"L", "threads", "inserts_per_1000_steps"})
+          ->Iterations(1000)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
   const char* anatomy[] = {"Anatomy/Forces", "Anatomy/Membrane", "Anatomy/Density", "Anatomy/ShapeFit"};
   for (int k = 0; k < 4; ++k)
     for (int threads : {1, 2})

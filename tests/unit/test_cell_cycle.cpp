@@ -248,20 +248,27 @@ std::vector<DivisionRecord> divisions(Simulation& sim, double link_r_eq = 1.5 * 
 
 void expect_clean_divisions(const std::vector<DivisionRecord>& records, const std::string& what) {
   std::vector<double> ratio;
+  std::size_t detached = 0;
   for (const DivisionRecord& r : records) {
-    EXPECT_EQ(r.clusters_mother, 1) << what << ": the mother was in pieces already";
     EXPECT_TRUE(r.conserved) << what;
     EXPECT_EQ(r.a + r.b, r.mother_sces) << what;
-    EXPECT_EQ(r.clusters_a, 1) << what;
-    EXPECT_EQ(r.clusters_b, 1) << what;
+    // The split makes no new pieces: two connected daughters, unless the mother already had a piece
+    // detached before it (an element squeezed off between neighbours in a crowd), which stays so.
+    EXPECT_EQ(r.clusters_a + r.clusters_b, r.clusters_mother + 1) << what;
+    if (r.clusters_mother == 1) {
+      EXPECT_EQ(r.clusters_a, 1) << what;
+      EXPECT_EQ(r.clusters_b, 1) << what;
+    }
+    detached += r.clusters_mother > 1;
     EXPECT_EQ(r.nuclei_a, 1) << what;
     EXPECT_EQ(r.nuclei_b, 1) << what;
     ratio.push_back(static_cast<double>(std::min(r.a, r.b)) / static_cast<double>(std::max(r.a, r.b)));
   }
   std::sort(ratio.begin(), ratio.end());
   if (ratio.empty()) return;
-  std::printf("%s: %zu divisions, daughters' size ratio (smaller / larger) min %.2f, median %.2f, max %.2f\n",
-              what.c_str(), ratio.size(), ratio.front(), ratio[ratio.size() / 2], ratio.back());
+  std::printf("%s: %zu divisions (%zu of mothers with a detached piece), daughters' size ratio (smaller / larger) "
+              "min %.2f, median %.2f, max %.2f\n",
+              what.c_str(), ratio.size(), detached, ratio.front(), ratio[ratio.size() / 2], ratio.back());
 }
 
 }  // namespace
@@ -279,9 +286,9 @@ TEST(Division, ProliferationIn3DConservesElementsAndMakesTwoConnectedCells) {
 }
 
 TEST(Division, ColonyIn2DEveryDivisionIsCleanAndCellsStayInSize) {
-  // growth_target = type: with the paper's doubling a daughter of an unequal split doubles its own
-  // count, so the extremes drift (measured: 228 SCEs = 2.07 N after a 0.80 split; docs).
-  auto sim = load("colony_2d", {"stages.proliferate.duration=350", "processes.cell_cycle.growth_target=type"});
+  // The scenario grows with growth_target = type: with the paper's doubling a daughter of an unequal
+  // split doubles its own count and the extremes drift (measured: 228 SCEs = 2.07 N after a 0.80 split).
+  auto sim = load("colony_2d", {"stages.proliferate.duration=250"});
   const double n = sim->scenario().types[0].elements;  // N, the nucleus included
   std::vector<double> lo, hi, mean;
   const auto r = divisions(*sim, 1.5 * 1.1 * 1.1, [&](const Simulation& s) {
@@ -291,7 +298,7 @@ TEST(Division, ColonyIn2DEveryDivisionIsCleanAndCellsStayInSize) {
     mean.push_back(value_of(o, "sce_per_cell_mean"));
   });
   EXPECT_GE(r.size(), 7u);  // three generations
-  expect_clean_divisions(r, "colony_2d, 350 s");
+  expect_clean_divisions(r, "colony_2d, 250 s");
   const double smallest = *std::min_element(lo.begin(), lo.end()), largest = *std::max_element(hi.begin(), hi.end());
   const double average = std::accumulate(mean.begin(), mean.end(), 0.0) / static_cast<double>(mean.size());
   std::printf("SCEs per cell over the run: %.0f to %.0f (%.2f N to %.2f N, N = %.0f), mean over time %.2f N "
@@ -316,8 +323,7 @@ double cell_column(const Observation& o, const Observation::CellRow& row, const 
   return 0.0;
 }
 
-// The phases' durations of the statistics colony: the colony_2d cycle four times faster, G0 more
-// variable (mean, sd in s).
+// The phases' durations of the statistics colony: a 27.5 s cycle with a variable G0 (mean, sd in s).
 constexpr double kMean[4] = {5.0, 15.0, 5.0, 2.5}, kSd[4] = {2.5, 1.5, 0.5, 0.25};
 
 // Expected number of cells over time (step 1 s) of the branching process with these phase

@@ -63,7 +63,7 @@ class CellCycle final : public Process {
         swelling_(config_number(c, "swelling", 1.1)),
         centre_fraction_(config_number(c, "growth_centre_fraction", 1.0)),
         spindle_(config_number(c, "spindle_force", 100.0)),
-        centering_(config_number(c, "centering_force", 10.0)),
+        centering_(config_number(c, "centering_force", 100.0)),
         to_type_(std::get<std::string>(c.at("growth_target")) == "type") {
     if (model_.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
   }
@@ -335,8 +335,11 @@ class CellCycle final : public Process {
     const Slot m = e.add_element(copy);
     e.elements.start_ramp(m, PhaseRamp, 1.0, e.time(), tr.duration);
     tr.first_nucleus = e.elements.id[n], tr.second_nucleus = e.elements.id[m];
+    // The spindle starts along the cell's long axis (Hertwig's rule; the shape carries the
+    // constraints of the surrounding tissue), a random direction for a round cell.
     const auto g = rng::normals({sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c}, 1);
-    tr.spindle_axis = {g[0], g[1], e.config().box.dim == 3 ? g[2] : 0.0};
+    const cell::Shape shape = cell::fit_shapes(e.elements, e.cells.size(), e.config().box)[c];
+    tr.spindle_axis = shape.elongation > 1.05 ? shape.major : Vec3{g[0], g[1], e.config().box.dim == 3 ? g[2] : 0.0};
     tr.spindle_axis *= 1.0 / norm(tr.spindle_axis);
     ramp_sces(e, c, swelling_, tr.duration);
   }
@@ -434,7 +437,7 @@ ProcessInfo cell_cycle_process_info() {
   KeySpec centering = key_spec("centering_force", ValueKind::Number, "u0/r_eq",
                                "f_c, outside M1 and M2: a spring of f_c u0/r_eq per R_nuc holds the nucleus at the "
                                "cell centroid (docs/model.md); 0: none");
-  centering.default_value = 10.0, centering.min = 0.0;
+  centering.default_value = 100.0, centering.min = 0.0;
   KeySpec target = key_spec("growth_target", ValueKind::String, "",
                             "grow: double = until the SCE count has doubled (the paper); type = until twice the SCEs "
                             "the type's cells began the cycle with (size regulation)");
