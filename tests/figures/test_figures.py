@@ -217,6 +217,33 @@ class RemodelingFigures(unittest.TestCase):
             for g, w in zip(got, migrate):
                 self.assertAlmostEqual(float(g), float(w[oh.index("pair_distance")]) * 1e6, msg=v)
 
+
+class ColonyFigure(unittest.TestCase):
+    def test_colony_figure_plots_the_observables_and_a_branching_expectation(self):
+        tmp = tempfile.mkdtemp()
+        try:
+            run = os.path.join(tmp, "colony")
+            sets = ["cell_types.cell.elements=40", "stages.nucleus.duration=2", "stages.proliferate.duration=40",
+                    "processes.cell_cycle.mean=[2.0, 6.0, 3.0, 1.0]", "processes.cell_cycle.sd=[0.5, 0.5, 0.3, 0.1]"]
+            subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "colony_2d.toml"), "--out", run,
+                            *[x for s in sets for x in ("--set", s)]], check=True, capture_output=True)
+            p = subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "figures", "colony.py"), run, "--runs", "300"],
+                               text=True, capture_output=True)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            png = p.stdout.strip()
+            self.assertTrue(is_png(png), png)
+            header, rows = read_csv(os.path.splitext(png)[0] + ".csv")
+            oh, obs = read_csv(os.path.join(run, "observables.csv"))
+            cycle = [r for r in obs if float(r[oh.index("time")]) >= 2.0]
+            self.assertEqual([float(r[header.index("cells")]) for r in rows],
+                             [float(r[oh.index("cells")]) for r in cycle])
+            self.assertGreater(float(rows[-1][header.index("cells")]), 2.0)  # it divided
+            expected = [float(r[header.index("expected_cells")]) for r in rows]
+            self.assertEqual(expected[0], 1.0)
+            self.assertTrue(all(b >= a for a, b in zip(expected, expected[1:])))  # the expectation only grows
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
 if __name__ == "__main__":
     SEMPP, SOURCE = sys.argv[1], sys.argv[2]
     unittest.main(argv=[sys.argv[0]], verbosity=2)
