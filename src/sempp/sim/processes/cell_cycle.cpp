@@ -337,7 +337,8 @@ class CellCycle final : public Process {
     tr.first_nucleus = e.elements.id[n], tr.second_nucleus = e.elements.id[m];
     // The spindle starts along the cell's long axis (Hertwig's rule; the shape carries the
     // constraints of the surrounding tissue), a random direction for a round cell.
-    const auto g = rng::normals({sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c}, 1);
+    const auto g = rng::normals({sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c},
+                                std::uint64_t{1} << 32);  // a sub-counter no duration redraw reaches
     const cell::Shape shape = cell::fit_shapes(e.elements, e.cells.size(), e.config().box)[c];
     tr.spindle_axis = shape.elongation > 1.05 ? shape.major : Vec3{g[0], g[1], e.config().box.dim == 3 ? g[2] : 0.0};
     tr.spindle_axis *= 1.0 / norm(tr.spindle_axis);
