@@ -13,12 +13,14 @@
 #include <random>
 #include <set>
 
+#include "../support/scenario_run.hpp"
 #include "sempp/cell/cycle.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
 
 using namespace sempp;
+using namespace sempp::test_support;
 
 namespace {
 
@@ -38,56 +40,6 @@ std::string error_of(const cell::CycleModel& m) {
     return e.what();
   }
   return "";
-}
-
-std::unique_ptr<Simulation> load(const std::string& name, const std::vector<std::string>& overrides = {}) {
-  auto loaded = io::load_scenario(std::string(SEMPP_SOURCE_DIR) + "/scenarios/" + name + ".toml", overrides);
-  auto sim = std::make_unique<Simulation>(loaded.scenario);
-  sim->check_start();
-  return sim;
-}
-
-struct EachStep : RunObserver {
-  std::function<void(const Simulation&)> each;
-  void progress(const Simulation& s) override { each(s); }
-};
-
-void run_each_step(Simulation& sim, std::function<void(const Simulation&)> each) {
-  EachStep o;
-  o.each = std::move(each);
-  sim.run(o);
-}
-
-double value_of(const Observation& o, const std::string& name) {
-  for (const auto& [n, v] : o.system)
-    if (n == name) return v;
-  ADD_FAILURE() << "no observable " << name;
-  return 0.0;
-}
-
-// Pieces of a point set linked within `link` (open boundaries).
-int pieces(const std::vector<Vec3>& x, double link) {
-  std::vector<std::size_t> root(x.size());
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&](std::size_t a) {
-    while (root[a] != a) a = root[a] = root[root[a]];
-    return a;
-  };
-  for (std::size_t a = 0; a < x.size(); ++a)
-    for (std::size_t b = a + 1; b < x.size(); ++b)
-      if (norm(x[a] - x[b]) < link) root[find(a)] = find(b);
-  int n = 0;
-  for (std::size_t a = 0; a < x.size(); ++a) n += find(a) == a ? 1 : 0;
-  return n;
-}
-
-// Pieces of cell c's SCEs.
-int clusters(const Engine& e, CellId c, double link) {
-  const ElementStore& s = e.elements;
-  std::vector<Vec3> x;
-  for (Slot i = 0; i < s.slots(); ++i)
-    if (s.alive(i) && s.cell[i] == c && s.kind[i] == ElementKind::Sce) x.push_back(s.position[i]);
-  return pieces(x, link);
 }
 
 }  // namespace

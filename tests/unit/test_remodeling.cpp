@@ -12,6 +12,7 @@
 #include <ranges>
 #include <set>
 
+#include "../support/scenario_run.hpp"
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/cell/remodeling.hpp"
 #include "sempp/core/error.hpp"
@@ -20,34 +21,9 @@
 #include "sempp/sim/simulation.hpp"
 
 using namespace sempp;
+using namespace sempp::test_support;
 
 namespace {
-
-std::unique_ptr<Simulation> load(const std::string& name, const std::vector<std::string>& overrides = {}) {
-  auto loaded = io::load_scenario(std::string(SEMPP_SOURCE_DIR) + "/scenarios/" + name + ".toml", overrides);
-  auto sim = std::make_unique<Simulation>(loaded.scenario);
-  sim->check_start();
-  return sim;
-}
-
-// Calls `each` after every step.
-struct EachStep : RunObserver {
-  std::function<void(const Simulation&)> each;
-  void progress(const Simulation& s) override { each(s); }
-};
-
-void run_each_step(Simulation& sim, std::function<void(const Simulation&)> each) {
-  EachStep o;
-  o.each = std::move(each);
-  sim.run(o);
-}
-
-double value_of(const Observation& o, const std::string& name) {
-  for (const auto& [n, v] : o.system)
-    if (n == name) return v;
-  ADD_FAILURE() << "no observable " << name;
-  return 0.0;
-}
 
 double cell_column(const Observation& o, CellId c, const std::string& name) {
   for (std::size_t k = 0; k < o.cell_columns.size(); ++k)
@@ -62,26 +38,6 @@ Vec3 centroid(const Simulation& sim, CellId c) {
   for (const auto& row : sim.observe().cells)
     if (row.cell == c) return row.centroid;
   return {};
-}
-
-// Number of clusters of cell c's SCEs linked within `link` (union-find over all pairs).
-int clusters(const Engine& e, CellId c, double link) {
-  const ElementStore& s = e.elements;
-  std::vector<Slot> m;
-  for (Slot i = 0; i < s.slots(); ++i)
-    if (s.alive(i) && s.cell[i] == c && s.kind[i] == ElementKind::Sce) m.push_back(i);
-  std::vector<std::size_t> root(m.size());
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&](std::size_t a) {
-    while (root[a] != a) a = root[a] = root[root[a]];
-    return a;
-  };
-  for (std::size_t a = 0; a < m.size(); ++a)
-    for (std::size_t b = a + 1; b < m.size(); ++b)
-      if (norm(e.config().box.minimum_image(s.position[m[a]] - s.position[m[b]])) < link) root[find(a)] = find(b);
-  int n = 0;
-  for (std::size_t a = 0; a < m.size(); ++a) n += find(a) == a ? 1 : 0;
-  return n;
 }
 
 double r_eq(const Simulation& sim, CellId c) { return sim.scaled()[sim.engine().cells[c].type].r_eq; }
