@@ -18,6 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from figure_io import save  # noqa: E402
 
 
 def rows(path):
@@ -95,15 +96,9 @@ def main():
     right.set_ylabel("cells per phase")
     right.legend(fontsize=8, loc="upper left")
     right.set_title("phases and cell size")
-    fig.tight_layout()
     out = a.out or os.path.join(a.run, "colony.png")
-    fig.savefig(out, dpi=120)
-    expected = np.interp(t, grid, mean)
-    columns += [("expected_cells", list(expected))]
-    with open(os.path.splitext(out)[0] + ".csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow([n for n, _ in columns])
-        w.writerows(zip(*[v for _, v in columns]))
+    columns += [("expected_cells", list(np.interp(t, grid, mean)))]
+    save(out, fig, columns)
     print(out)
 
 

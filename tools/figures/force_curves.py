@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 R_RANGE = ["--from", "0", "--to", "2.5", "--points", "251"]
@@ -29,15 +30,6 @@ def table(sempp, *args):
     rows = list(csv.reader(io.StringIO(out)))[1:]
     return [float(r) for r, _ in rows], [float(f) for _, f in rows], [f for _, f in rows]
 
-
-def save(path_png, fig, columns):
-    fig.tight_layout()
-    fig.savefig(path_png, dpi=120)
-    with open(os.path.splitext(path_png)[0] + ".csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow([name for name, _ in columns])
-        for row in zip(*[v for _, v in columns]):
-            w.writerow(row)
 
 
 def colors(n):

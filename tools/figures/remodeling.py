@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save  # noqa: E402
 
 UM = 1e6
 
@@ -34,14 +35,6 @@ def last_stage_start(run):
     last = max(float(r["stage"]) for r in obs)
     return max([float(r["time"]) for r in obs if float(r["stage"]) < last], default=0.0)
 
-
-def save(png, fig, columns):
-    fig.tight_layout()
-    fig.savefig(png, dpi=120)
-    with open(os.path.splitext(png)[0] + ".csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow([name for name, _ in columns])
-        w.writerows(zip(*[v for _, v in columns]))
 
 
 def migration(run, png):
