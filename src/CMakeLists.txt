@@ -11,6 +11,8 @@ add_library(sempp
   sempp/cell/anatomy.cpp
   sempp/cell/remodeling.cpp
   sempp/cell/cycle.cpp
+  sempp/signaling/juxtacrine.cpp
+  sempp/signaling/contacts.cpp
   sempp/sim/engine.cpp
   sempp/sim/initial_state.cpp
   sempp/sim/schema.cpp
@@ -21,6 +23,7 @@ add_library(sempp
   sempp/sim/processes/remodeling.cpp
   sempp/sim/processes/common.cpp
   sempp/sim/processes/cell_cycle.cpp
+  sempp/sim/processes/juxtacrine.cpp
   sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

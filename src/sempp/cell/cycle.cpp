@@ -90,6 +90,7 @@ Cell daughter_of(const Cell& mother) {
   d.polarity = mother.polarity;
   d.elongation = 0.0;
   d.phase = mother.phase;
+  d.signal = mother.signal;  // the same molecules per cell: each daughter presents the mother's levels
   return d;
 }
 

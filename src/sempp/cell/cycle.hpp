@@ -55,8 +55,9 @@ void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>
 //   elongation 0 (unknown until the shape is fitted again)
 //   phase      the mother's (both are in cytokinesis; the cycle process then draws fresh timers
 //              for each, keyed by its own id: the daughters' cycles are independent)
+//   signal     the mother's juxtacrine a, f, b (molecules per cell: each daughter presents the
+//              mother's levels on its share of the membrane and regrows from there)
 //   elements   0: the split moves them (Engine::move_to_cell)
-// Future per-cell state (juxtacrine signals) is copied here too.
 Cell daughter_of(const Cell& mother);
 
 }  // namespace sempp::cell

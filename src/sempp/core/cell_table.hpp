@@ -1,6 +1,7 @@
 #pragma once
 // Cell table: one row per cell ever created, indexed by its stable CellId. A cell's elements
 // are the store's slots carrying its id; the table keeps their live count.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct Cell {
   Vec3 polarity{};             // unit polarity vector p_i (Sec. 2.2.2), 0 until known
   double elongation = 0.0;     // major / minor axis of the fitted ellipse (ellipsoid), 0 until known
   std::int8_t phase = -1;      // cell-cycle phase index (cell/cycle.hpp), -1 outside a cycle
+  std::array<double, 3> signal{};  // juxtacrine ligand a, receptor f, complex b (molecules), 0 until signaling
 };
 
 class CellTable {

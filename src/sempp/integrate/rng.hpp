@@ -17,6 +17,7 @@ enum class Stream : std::uint64_t {
   Polarity = 3,       // per cell: rotational noise of an imposed polarity
   Remodeling = 4,     // per cell: which elements a migration or remodeling event picks
   CellCycle = 5,      // per cell and phase entry: phase durations; growth picks use Growth
+  Signaling = 6,      // per cell: initial noise of the juxtacrine species
 };
 
 struct Key {

@@ -521,6 +521,7 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
     }
     sd.intra_cell_forces = st["intra_cell_forces"].value<bool>().value();
     sd.inter_cell_forces = st["inter_cell_forces"].value<bool>().value();
+    sd.mechanics = st["mechanics"].value<bool>().value();
     sd.constraints = strs(st, "constraints");
     for (const std::string& c : sd.constraints)
       if (std::none_of(sc.constraints.begin(), sc.constraints.end(), [&](const ConstraintDef& x) { return x.name == c; }))

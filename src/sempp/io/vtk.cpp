@@ -35,7 +35,7 @@ std::string vtp_frame(const Simulation& sim) {
   std::vector<std::uint16_t> type;
   std::vector<std::uint8_t> kind, membrane;
   std::vector<std::int8_t> phase;
-  std::vector<double> phi, radius, normal, polar;
+  std::vector<double> phi, radius, normal, polar, ligand, receptor, complex;
   std::vector<std::uint16_t> density_int, density_ext;
   for (Slot i = 0; i < s.slots(); ++i) {
     if (!s.alive(i)) continue;
@@ -53,6 +53,8 @@ std::string vtp_frame(const Simulation& sim) {
     density_int.push_back(s.density_int[i]);
     density_ext.push_back(s.density_ext[i]);
     phase.push_back(e.cells[s.cell[i]].phase);
+    const auto& signal = e.cells[s.cell[i]].signal;
+    ligand.push_back(signal[0]), receptor.push_back(signal[1]), complex.push_back(signal[2]);
   }
   const std::size_t n = id.size();
   std::vector<std::int64_t> connectivity(n), offsets(n);
@@ -77,6 +79,11 @@ std::string vtp_frame(const Simulation& sim) {
     a.array("UInt16", "density_ext", density_ext);
   }
   if (sim.has_process("cell_cycle")) a.array("Int8", "phase", phase);
+  if (sim.has_process("juxtacrine")) {
+    a.array("Float64", "a", ligand);
+    a.array("Float64", "f", receptor);
+    a.array("Float64", "b", complex);
+  }
   a.xml << "      </PointData>\n      <Points>\n";
   a.array("Float64", "Points", points, 3);
   a.xml << "      </Points>\n      <Verts>\n";

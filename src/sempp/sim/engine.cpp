@@ -198,6 +198,14 @@ void Engine::step() {
   ++step_;
 }
 
+void Engine::hold_step() {
+  killed_.clear();
+  elements.advance_ramps(time(), killed_);
+  for (Slot s : killed_) --cells[elements.cell[s]].elements;
+  last_max_displacement_ = 0.0;
+  ++step_;
+}
+
 void Engine::run(std::uint64_t steps) {
   for (std::uint64_t k = 0; k < steps; ++k) step();
 }

@@ -57,6 +57,8 @@ class Engine {
 
   // --- running ---
   void step();
+  // A step in which nothing moves (no forces, no noise); phi ramps follow the clock.
+  void hold_step();
   void run(std::uint64_t steps);
 
   double time() const { return time_origin_ + static_cast<double>(step_ - step_origin_) * config_.dt; }

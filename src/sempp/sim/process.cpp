@@ -3,6 +3,7 @@
 #include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/processes/cell_cycle.hpp"
 #include "sempp/sim/processes/growth.hpp"
+#include "sempp/sim/processes/juxtacrine.hpp"
 #include "sempp/sim/processes/remodeling.hpp"
 
 namespace sempp {
@@ -18,6 +19,7 @@ const std::vector<ProcessInfo>& process_registry() {
       remodeling_process_info(),
       cell_pair_process_info(),
       cell_cycle_process_info(),
+      juxtacrine_process_info(),
   };
   return registry;
 }

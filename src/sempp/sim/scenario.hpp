@@ -102,6 +102,7 @@ struct StageDef {
   std::optional<std::vector<std::string>> walls;  // active walls; default: all
   bool intra_cell_forces = true;                  // pair forces within cells
   bool inter_cell_forces = true;                  // pair forces between cells (adhesion)
+  bool mechanics = true;                          // false: elements held where they are (Engine::hold_step)
   std::vector<std::string> constraints;           // active constraints
   NoiseDef noise;                                 // overrides the system's
   std::vector<std::string> processes;

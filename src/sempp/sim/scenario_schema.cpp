@@ -125,6 +125,10 @@ Schema build() {
   b.key("stages[].walls", ValueKind::Strings, "", "walls present during the stage (default: all)");
   b.key("stages[].intra_cell_forces", ValueKind::Boolean, "", "pair forces within cells").default_value = true;
   b.key("stages[].inter_cell_forces", ValueKind::Boolean, "", "pair forces between cells").default_value = true;
+  b.key("stages[].mechanics", ValueKind::Boolean, "",
+        "false: no element moves during the stage (no forces, no noise; phi ramps follow the clock), a fixed "
+        "geometry for processes such as juxtacrine signaling; dt is then only the processes' clock")
+      .default_value = true;
   b.key("stages[].constraints", ValueKind::Strings, "", "constraints active during the stage").default_value =
       std::vector<std::string>{};
   b.number("stages[].temperature", "K", std::nullopt, 0, kInf, "overrides system.temperature during the stage");

@@ -237,7 +237,8 @@ void Simulation::run(RunObserver& observer) {
       }
       resumed_ = false;
       if (s == n) break;
-      engine_->step();
+      if (st.mechanics) engine_->step();
+      else engine_->hold_step();
       ++stage_step_;
       observer.progress(*this);
     }
@@ -300,7 +301,7 @@ bool Simulation::has_process(const std::string& name) const {
 
 namespace {
 constexpr char kStateMagic[8] = {'S', 'E', 'M', 'P', 'P', 'S', 'T', '1'};
-constexpr std::uint32_t kStateVersion = 2;  // 2: anatomy columns, cell polarity
+constexpr std::uint32_t kStateVersion = 3;  // 2: anatomy columns, cell polarity; 3: cell signal
 }  // namespace
 
 std::string Simulation::save_state() const {
@@ -316,7 +317,8 @@ std::string Simulation::save_state() const {
   w.put(s.next_id());
   s.for_each_column([&](auto& column) { w.put_vector(column); });
   w.put(static_cast<std::uint64_t>(e.cells.size()));
-  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements), w.put(c.polarity), w.put(c.elongation), w.put(c.phase);
+  for (const Cell& c : e.cells.rows) w.put(c.type), w.put(c.alive), w.put(c.elements), w.put(c.polarity), w.put(c.elongation), w.put(c.phase),
+                                   w.put(c.signal);
   w.put_vector(grow_cells_);
   w.put(static_cast<std::uint64_t>(processes_.size()));
   for (std::size_t k = 0; k < processes_.size(); ++k) {
@@ -366,6 +368,7 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
     c.polarity = r.get<Vec3>();
     c.elongation = r.get<double>();
     c.phase = r.get<std::int8_t>();
+    c.signal = r.get<std::array<double, 3>>();
   }
   for (std::size_t i = 0; i < n; ++i) s.type[i] = type_map.at(s.type[i]);
   std::vector<CellId> grow;

@@ -139,7 +139,7 @@ void render_png(const io::Frame& frame, const RenderOptions& o, const View& view
       value = frame.field("phase");
       break;
     case ColorBy::Signal:
-      field_name = frame.has("signal") ? "signal" : "b";
+      field_name = "b";
       if (!frame.has(field_name)) throw RuntimeError("--color signal needs the signalling process in the run");
       value = frame.field(field_name);
       break;

@@ -8,6 +8,7 @@
 #include "sempp/core/bytes.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/integrate/rng.hpp"
+#include "sempp/sim/processes/common.hpp"
 #include "sempp/sim/simulation.hpp"
 
 namespace sempp {
@@ -19,26 +20,6 @@ KeySpec interval_key() {
   k.default_value = 0.0;
   k.min = 0.0;
   return k;
-}
-
-KeySpec number_key(std::string name, std::string unit, double def, double lo, double hi, std::string doc,
-                   bool lo_open = true) {
-  KeySpec k = key_spec(std::move(name), ValueKind::Number, std::move(unit), std::move(doc));
-  k.default_value = def;
-  k.min = lo, k.max = hi, k.min_exclusive = lo_open;
-  return k;
-}
-
-// A radius in units of r_eq, per cell type in metres; it must lie within the neighbour lists' reach.
-std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key) {
-  std::vector<double> out;
-  for (std::size_t t = 0; t < sim.scaled().size(); ++t) {
-    const double cutoff = sim.scenario().types[t].cutoff;
-    require(in_req <= cutoff, key, "<= the cutoff of cell type " + sim.scenario().types[t].name + " (" +
-                                       format_double(cutoff) + " r_eq)", in_req);
-    out.push_back(in_req * sim.scaled()[t].r_eq);
-  }
-  return out;
 }
 
 // ---------------------------------------------------------------- membrane

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "sempp/core/error.hpp"
+#include "sempp/sim/simulation.hpp"
 
 namespace sempp {
 
@@ -15,6 +16,25 @@ std::vector<bool> acting_types(const ProcessConfig& c, const Scenario& sc, const
     const int t = sc.type_index(name);
     if (t < 0) throw InputError("processes." + process + ".types: no cell type \"" + name + "\"");
     out[static_cast<std::size_t>(t)] = true;
+  }
+  return out;
+}
+
+KeySpec number_key(std::string name, std::string unit, std::optional<double> def, double lo, double hi,
+                   std::string doc, bool lo_open) {
+  KeySpec k = key_spec(std::move(name), ValueKind::Number, std::move(unit), std::move(doc));
+  if (def) k.default_value = *def;
+  k.min = lo, k.max = hi, k.min_exclusive = lo_open;
+  return k;
+}
+
+std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key) {
+  std::vector<double> out;
+  for (std::size_t t = 0; t < sim.scaled().size(); ++t) {
+    const double cutoff = sim.scenario().types[t].cutoff;
+    require(in_req <= cutoff, key, "<= the cutoff of cell type " + sim.scenario().types[t].name + " (" +
+                                       format_double(cutoff) + " r_eq)", in_req);
+    out.push_back(in_req * sim.scaled()[t].r_eq);
   }
   return out;
 }

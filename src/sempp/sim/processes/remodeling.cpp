@@ -20,14 +20,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-KeySpec number_key(std::string name, std::string unit, std::optional<double> def, double lo, std::string doc,
-                   bool lo_open = false) {
-  KeySpec k = key_spec(std::move(name), ValueKind::Number, std::move(unit), std::move(doc));
-  if (def) k.default_value = *def;
-  k.min = lo, k.min_exclusive = lo_open;
-  return k;
-}
-
 KeySpec types_key(std::string doc) {
   KeySpec k = key_spec("types", ValueKind::Strings, "", std::move(doc));
   return k;
@@ -356,10 +348,10 @@ ProcessInfo migration_process_info() {
   info.doc = "Polarity-driven migration (Sec. 4.2, Eq. 17): every `interval` one element at the front "
              "(p >= mu + pi_p sigma) is duplicated and one at the rear (p <= mu - pi_dp sigma) removed, both "
              "ramped over T_p, so the element count is kept. Needs the polarity process in the same stage.";
-  info.keys = {number_key("ramp", "s", 1.0, 0.0, "T_p, phi ramp of the inserted and of the removed element", true),
-               number_key("interval", "s", std::nullopt, 0.0, "time between events of a cell (default: T_p)", true),
-               number_key("pi_p", "", 1.0, -kInf, "pi_p: front threshold mu + pi_p sigma"),
-               number_key("pi_dp", "", 1.0, -kInf, "pi_dp: rear threshold mu - pi_dp sigma"),
+  info.keys = {number_key("ramp", "s", 1.0, 0.0, kInf, "T_p, phi ramp of the inserted and of the removed element", true),
+               number_key("interval", "s", std::nullopt, 0.0, kInf, "time between events of a cell (default: T_p)", true),
+               number_key("pi_p", "", 1.0, -kInf, kInf, "pi_p: front threshold mu + pi_p sigma"),
+               number_key("pi_dp", "", 1.0, -kInf, kInf, "pi_dp: rear threshold mu - pi_dp sigma"),
                types_key("cell types that migrate (default: all)")};
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Migration>(c, sim);
@@ -375,8 +367,8 @@ ProcessInfo remodeling_process_info() {
              "interior or all elements of a cell; `preset` names one of the two strategies the paper found stable "
              "for three interacting cells. Needs the density (and, unless where = \"all\", membrane) process in "
              "the same stage.";
-  info.keys = {number_key("ramp", "s", 1.0, 0.0, "T_p of the events", true),
-               number_key("interval", "s", std::nullopt, 0.0, "time between events of a cell (default: T_p)", true),
+  info.keys = {number_key("ramp", "s", 1.0, 0.0, kInf, "T_p of the events", true),
+               number_key("interval", "s", std::nullopt, 0.0, kInf, "time between events of a cell (default: T_p)", true),
                choice_key("preset", {"internal", "internal_membrane", "external"},
                           "the stable strategies of Sec. 4.2, low_to_high: internal = d_int, all elements; "
                           "internal_membrane = d_int, membrane only; external = d_ext, membrane only"),
@@ -398,8 +390,8 @@ ProcessInfo cell_pair_process_info() {
              "closer than `contact`) and the unwrapped angle of the second cell's centroid around the first's.";
   KeySpec cells = key_spec("cells", ValueKind::Numbers, "", "the two cell ids");
   cells.default_value = std::vector<double>{0.0, 1.0};
-  info.keys = {cells, number_key("contact", "r_eq", 1.5, 0.0, "contact distance", true),
-               number_key("interval", "s", 0.1, 0.0, "time between evaluations (0: every step)")};
+  info.keys = {cells, number_key("contact", "r_eq", 1.5, 0.0, kInf, "contact distance", true),
+               number_key("interval", "s", 0.1, 0.0, kInf, "time between evaluations (0: every step)", false)};
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<CellPair>(c, sim);
   };

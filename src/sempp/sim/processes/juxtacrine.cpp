@@ -1,0 +1,206 @@
+#include "sempp/sim/processes/juxtacrine.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sempp/core/bytes.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/integrate/rk4.hpp"
+#include "sempp/integrate/rng.hpp"
+#include "sempp/signaling/contacts.hpp"
+#include "sempp/signaling/juxtacrine.hpp"
+#include "sempp/sim/processes/common.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp {
+
+namespace {
+
+using signaling::Species;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+signaling::JuxtacrineParams kinetics(const ProcessConfig& c) {
+  signaling::JuxtacrineParams p;
+  for (auto [key, field] : {std::pair{"ka", &p.ka}, {"kd", &p.kd}, {"ki", &p.ki}, {"da", &p.da}, {"df", &p.df},
+                            {"C1", &p.c1}, {"C2", &p.c2}, {"m", &p.m}, {"C3", &p.c3}, {"C4", &p.c4}, {"C5", &p.c5},
+                            {"n", &p.n}})
+    *field = config_number(c, key, *field);
+  return p;
+}
+
+// The species of every cell evolve by Eq. 18 with <x>_i from the contact weights (Eq. 19), one RK4
+// step of `dt` (signaling time) at a time. The signaling clock follows the mechanics clock:
+// tau = tau_stage + time_scale (t - t_stage), converted to minutes once (signaling::kSecondsPerMinute).
+class Juxtacrine final : public Process {
+ public:
+  Juxtacrine(const ProcessConfig& c, Simulation& sim)
+      : params_(kinetics(c)),
+        noise_(config_number(c, "initial_noise", 0.0)),
+        dt_(config_number(c, "dt", 6.0)),
+        time_scale_(config_number(c, "time_scale", 1.0)),
+        radius_(radius_per_type(sim, config_number(c, "contact_radius", 1.5), "processes.juxtacrine.contact_radius")) {
+    const auto& x0 = std::get<std::vector<double>>(c.at("initial"));
+    if (x0.size() != 3 || x0[0] < 0 || x0[1] < 0 || x0[2] < 0)
+      throw InputError("processes.juxtacrine.initial: expected three amounts >= 0 [a, f, b] (molecules)");
+    initial_ = {x0[0], x0[1], x0[2]};
+  }
+
+  void begin_stage(Simulation& sim) override {
+    Engine& e = sim.engine();
+    if (const auto bad = signaling::cells_without_membrane(e.elements, e.cells.size()); !bad.empty())
+      throw InputError("processes.juxtacrine: cell " + std::to_string(bad.front()) +
+                       " has several elements and none flagged membrane; run the membrane process in this stage "
+                       "or an earlier one");
+    stage_time_ = e.time();
+    stage_steps_ = steps_;
+    weights_valid_ = false;
+    if (initialized_) return;
+    // x (1 + eps U(-1, 1)) for a, f and b of every cell, independently (keyed by cell id).
+    for (CellId c = 0; c < e.cells.size(); ++c) {
+      const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Signaling, 0, c});
+      for (std::size_t k = 0; k < 3; ++k) e.cells[c].signal[k] = initial_[k] * (1.0 + noise_ * (2.0 * u[k] - 1.0));
+    }
+    initialized_ = true;
+  }
+
+  void step(Simulation& sim) override {
+    Engine& e = sim.engine();
+    const std::uint64_t signature = e.elements.next_id() ^ (e.elements.live() << 32) ^ (e.cells.size() << 48);
+    if (e.last_max_displacement() > 0.0 || signature != signature_) weights_valid_ = false;
+    signature_ = signature;
+    const double elapsed = time_scale_ * (e.time() - stage_time_);
+    const auto due = stage_steps_ + static_cast<std::uint64_t>(std::floor(elapsed / dt_ + 1e-9));
+    if (due <= steps_) return;
+    const signaling::ContactWeights& w = weights(sim);
+    const std::size_t n = e.cells.size();
+    std::vector<double> y(3 * n);
+    for (std::size_t c = 0; c < n; ++c)
+      for (std::size_t k = 0; k < 3; ++k) y[3 * c + k] = e.cells.rows[c].signal[k];
+    std::vector<Species> x(n);
+    auto derivative = [&](const std::vector<double>& state, std::vector<double>& dydt) {
+      for (std::size_t c = 0; c < n; ++c) x[c] = {state[3 * c], state[3 * c + 1], state[3 * c + 2]};
+      const auto avg = signaling::neighbour_averages(x, w);
+      for (std::size_t c = 0; c < n; ++c) {
+        const Species r = e.cells.rows[c].alive ? signaling::rates(x[c], avg[c], params_) : Species{};
+        for (std::size_t k = 0; k < 3; ++k) dydt[3 * c + k] = r[k];
+      }
+    };
+    const double h = dt_ / signaling::kSecondsPerMinute;  // minutes
+    for (; steps_ < due; ++steps_) rk4_step(y, h, derivative, work_);
+    for (std::size_t c = 0; c < n; ++c)
+      for (std::size_t k = 0; k < 3; ++k) e.cells.rows[c].signal[k] = y[3 * c + k];
+  }
+
+  std::string save() const override {
+    ByteWriter w;
+    w.put(initialized_), w.put(steps_), w.put(stage_steps_), w.put(stage_time_);
+    return std::move(w.bytes());
+  }
+  void load(std::string_view in) override {
+    ByteReader r(in, "juxtacrine state");
+    initialized_ = r.get<bool>();
+    steps_ = r.get<std::uint64_t>(), stage_steps_ = r.get<std::uint64_t>();
+    stage_time_ = r.get<double>();
+    weights_valid_ = false;
+  }
+
+  void observe(const Simulation& sim, Observation& o) const override {
+    const Engine& e = sim.engine();
+    const signaling::ContactWeights& w = weights(sim);
+    std::vector<Species> x(e.cells.size());
+    Species mean{};
+    double alive = 0.0;
+    for (CellId c = 0; c < e.cells.size(); ++c) {
+      x[c] = e.cells[c].signal;
+      if (!e.cells[c].alive) continue;
+      for (std::size_t k = 0; k < 3; ++k) mean[k] += x[c][k];
+      alive += 1.0;
+    }
+    o.add_system("signal_time", static_cast<double>(steps_) * dt_ / signaling::kSecondsPerMinute);
+    o.add_system("intensity", signaling::patterning_intensity(x, w));
+    o.add_system("mean_a", alive > 0 ? mean[0] / alive : 0.0);
+    o.add_system("mean_f", alive > 0 ? mean[1] / alive : 0.0);
+    o.add_system("mean_b", alive > 0 ? mean[2] / alive : 0.0);
+    o.add_cell_column("a", [&](CellId c) { return x[c][0]; });
+    o.add_cell_column("f", [&](CellId c) { return x[c][1]; });
+    o.add_cell_column("b", [&](CellId c) { return x[c][2]; });
+    o.add_cell_column("contacts", [&](CellId c) { return static_cast<double>(w.neighbors_of(c)); });
+    o.add_cell_column("weight_sum", [&](CellId c) { return w.row_sum(c); });
+  }
+
+ private:
+  // The contact weights for the current positions, recomputed only after the mechanics moved or
+  // the elements changed.
+  const signaling::ContactWeights& weights(const Simulation& sim) const {
+    const Engine& e = sim.engine();
+    if (!weights_valid_ || weights_.cells() != e.cells.size()) {
+      weights_ = signaling::membrane_contact_weights(e.elements, e.cells.size(), e.config().box, radius_);
+      weights_valid_ = true;
+      ++weight_updates_;
+    }
+    return weights_;
+  }
+
+  signaling::JuxtacrineParams params_;
+  Species initial_{};
+  double noise_, dt_, time_scale_;
+  std::vector<double> radius_;  // r_m per cell type (m)
+  bool initialized_ = false;
+  std::uint64_t steps_ = 0;        // RK4 steps taken in the run
+  std::uint64_t stage_steps_ = 0;  // ... when the current stage began
+  double stage_time_ = 0.0;        // mechanics time when the current stage began (s)
+  std::uint64_t signature_ = 0;
+  mutable signaling::ContactWeights weights_;
+  mutable bool weights_valid_ = false;
+  mutable std::uint64_t weight_updates_ = 0;
+  Rk4Workspace work_;
+};
+
+}  // namespace
+
+ProcessInfo juxtacrine_process_info() {
+  const signaling::JuxtacrineParams p;
+  ProcessInfo info;
+  info.name = "juxtacrine";
+  info.doc = "Juxtacrine signaling (Sec. 4.4, Eqs. 18-24): ligand a, receptor f and complex b per cell (molecules), "
+             "Eq. 18 with the Hill feedback of Eq. 20 integrated by RK4 in minutes; <x>_i from the contacts of "
+             "membrane elements within r_m (Eqs. 23-24, rows normalised to 1; a one-element cell's element is its "
+             "membrane). Defaults: the reconstructed parameter set of docs/model.md. Observables: intensity "
+             "(Eqs. 21-22), signal_time (min), mean_a/f/b; per cell a, f, b, contacts, weight_sum.";
+  auto rate = [](std::string name, std::string unit, double def, std::string doc) {
+    return number_key(std::move(name), std::move(unit), def, 0.0, kInf, std::move(doc), false);
+  };
+  KeySpec initial = key_spec("initial", ValueKind::Numbers, "molecules",
+                             "[a, f, b] every cell starts from (the paper's homogeneous steady state)");
+  initial.default_value = std::vector<double>{477.5, 1924.9, 198.7};
+  info.keys = {
+      rate("ka", "1/(molecule min)", p.ka, "k_a, binding rate"),
+      rate("kd", "1/min", p.kd, "k_d, dissociation rate"),
+      rate("ki", "1/min", p.ki, "k_i, internalisation rate"),
+      rate("da", "1/min", p.da, "d_a, ligand decay rate"),
+      rate("df", "1/min", p.df, "d_f, receptor decay rate"),
+      rate("C1", "molecules/min", p.c1, "P_a amplitude (Eq. 20, standard Hill form: C1 b^m / (C2^m + b^m))"),
+      rate("C2", "molecules", p.c2, "P_a half-saturation"),
+      rate("m", "", p.m, "P_a Hill exponent"),
+      rate("C3", "molecules/min", p.c3, "P_f basal production"),
+      rate("C4", "molecules/min", p.c4, "P_f amplitude (C3 + C4 b^n / (C5^n + b^n))"),
+      rate("C5", "molecules", p.c5, "P_f half-saturation"),
+      rate("n", "", p.n, "P_f Hill exponent"),
+      initial,
+      number_key("initial_noise", "", 0.0, 0.0, kInf,
+                 "eps: each of a, f, b of every cell starts at x (1 + eps U(-1, 1)), drawn independently", false),
+      number_key("dt", "s", 6.0, 0.0, kInf, "RK4 step, in signaling time (default 0.1 min)"),
+      number_key("time_scale", "", 1.0, 0.0, kInf,
+                 "signaling time per mechanics time: 1 = one clock; > 1 lets a short mechanics run drive a long "
+                 "signaling run (contact weights fluctuating with the mechanics)"),
+      number_key("contact_radius", "r_eq", 1.5, 0.0, kInf, "r_m, membrane elements of two cells within it are in contact (Eq. 23)"),
+  };
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Juxtacrine>(c, sim);
+  };
+  return info;
+}
+
+}  // namespace sempp
