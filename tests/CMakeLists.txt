@@ -51,3 +51,8 @@ target_compile_definitions(test_remodeling PRIVATE SEMPP_SOURCE_DIR="${PROJECT_S
 sempp_test(test_cell_cycle unit/test_cell_cycle.cpp)
 target_link_libraries(test_cell_cycle PRIVATE sempp_io)
 target_compile_definitions(test_cell_cycle PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Juxtacrine signaling: kinetics, contact weights, intensity, the one-element ensembles of Fig. 17.
+sempp_test(test_juxtacrine unit/test_juxtacrine.cpp)
+target_link_libraries(test_juxtacrine PRIVATE sempp_io Eigen3::Eigen)
+target_compile_definitions(test_juxtacrine PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # Eigen's AVX-512 code

@@ -8,7 +8,8 @@
 namespace sempp::signaling {
 
 ContactWeights contact_weights(const std::vector<Vec3>& position, const std::vector<std::uint32_t>& cell,
-                               const std::vector<double>& radius, std::size_t cells, const Box& box) {
+                               const std::vector<double>& radius, std::size_t cells, const Box& box,
+                               Normalisation norm) {
   const std::size_t n = position.size();
   const double reach = n > 0 ? *std::max_element(radius.begin(), radius.end()) : 1.0;
   neighbors::CellGrid grid;
@@ -25,20 +26,21 @@ ContactWeights contact_weights(const std::vector<Vec3>& position, const std::vec
 
   // Eq. 24, each alpha's share n_beta / sum_gamma n_gamma, summed per (i, j); then / A_i.
   std::vector<std::map<std::uint32_t, double>> row(cells);
-  std::vector<std::uint32_t> touching(cells, 0);  // A_i
+  std::vector<std::uint32_t> share(cells, 0);  // A_i
   for (std::uint32_t a = 0; a < n; ++a) {
+    if (norm == Normalisation::Membrane) ++share[cell[a]];
     if (near[a].empty()) continue;
     double total = 0.0;
     for (std::uint32_t b : near[a]) total += static_cast<double>(near[b].size());
     for (std::uint32_t b : near[a]) row[cell[a]][cell[b]] += static_cast<double>(near[b].size()) / total;
-    ++touching[cell[a]];
+    if (norm == Normalisation::Contacts) ++share[cell[a]];
   }
   ContactWeights w;
   w.start.assign(1, 0);
   for (std::size_t i = 0; i < cells; ++i) {
     for (const auto& [j, sum] : row[i]) {
       w.neighbor.push_back(j);
-      w.weight.push_back(sum / static_cast<double>(touching[i]));
+      w.weight.push_back(sum / static_cast<double>(share[i]));
     }
     w.start.push_back(static_cast<std::uint32_t>(w.neighbor.size()));
   }
@@ -58,7 +60,7 @@ std::vector<std::uint32_t> sce_counts(const ElementStore& s, std::size_t cells) 
 }  // namespace
 
 ContactWeights membrane_contact_weights(const ElementStore& s, std::size_t cells, const Box& box,
-                                        const std::vector<double>& radius_per_type) {
+                                        const std::vector<double>& radius_per_type, Normalisation norm) {
   const auto sces = sce_counts(s, cells);
   std::vector<Vec3> position;
   std::vector<std::uint32_t> cell;
@@ -70,7 +72,7 @@ ContactWeights membrane_contact_weights(const ElementStore& s, std::size_t cells
     cell.push_back(s.cell[i]);
     radius.push_back(radius_per_type[s.type[i]]);
   }
-  return contact_weights(position, cell, radius, cells, box);
+  return contact_weights(position, cell, radius, cells, box, norm);
 }
 
 std::vector<CellId> cells_without_membrane(const ElementStore& s, std::size_t cells) {

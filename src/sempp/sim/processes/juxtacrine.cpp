@@ -40,7 +40,9 @@ class Juxtacrine final : public Process {
         noise_(config_number(c, "initial_noise", 0.0)),
         dt_(config_number(c, "dt", 6.0)),
         time_scale_(config_number(c, "time_scale", 1.0)),
-        radius_(radius_per_type(sim, config_number(c, "contact_radius", 1.5), "processes.juxtacrine.contact_radius")) {
+        radius_(radius_per_type(sim, config_number(c, "contact_radius", 1.5), "processes.juxtacrine.contact_radius")),
+        normalisation_(std::get<std::string>(c.at("normalisation")) == "membrane" ? signaling::Normalisation::Membrane
+                                                                                   : signaling::Normalisation::Contacts) {
     const auto& x0 = std::get<std::vector<double>>(c.at("initial"));
     if (x0.size() != 3 || x0[0] < 0 || x0[1] < 0 || x0[2] < 0)
       throw InputError("processes.juxtacrine.initial: expected three amounts >= 0 [a, f, b] (molecules)");
@@ -136,7 +138,7 @@ class Juxtacrine final : public Process {
   const signaling::ContactWeights& weights(const Simulation& sim) const {
     const Engine& e = sim.engine();
     if (!weights_valid_ || weights_.cells() != e.cells.size()) {
-      weights_ = signaling::membrane_contact_weights(e.elements, e.cells.size(), e.config().box, radius_);
+      weights_ = signaling::membrane_contact_weights(e.elements, e.cells.size(), e.config().box, radius_, normalisation_);
       weights_valid_ = true;
       ++weight_updates_;
     }
@@ -147,6 +149,7 @@ class Juxtacrine final : public Process {
   Species initial_{};
   double noise_, dt_, time_scale_;
   std::vector<double> radius_;  // r_m per cell type (m)
+  signaling::Normalisation normalisation_;
   bool initialized_ = false;
   std::uint64_t steps_ = 0;        // RK4 steps taken in the run
   std::uint64_t stage_steps_ = 0;  // ... when the current stage began
@@ -175,6 +178,12 @@ ProcessInfo juxtacrine_process_info() {
   KeySpec initial = key_spec("initial", ValueKind::Numbers, "molecules",
                              "[a, f, b] every cell starts from (the paper's homogeneous steady state)");
   initial.default_value = std::vector<double>{477.5, 1924.9, 198.7};
+  KeySpec normalisation = key_spec("normalisation", ValueKind::String, "",
+                                   "contact weights of a cell: contacts = rows sum to 1 (divided by the cell's membrane "
+                                   "elements in contact); membrane = rows sum to the fraction of its membrane in "
+                                   "contact (divided by all its membrane elements; docs/model.md)");
+  normalisation.choices = {"contacts", "membrane"};
+  normalisation.default_value = std::string("contacts");
   info.keys = {
       rate("ka", "1/(molecule min)", p.ka, "k_a, binding rate"),
       rate("kd", "1/min", p.kd, "k_d, dissociation rate"),
@@ -196,6 +205,7 @@ ProcessInfo juxtacrine_process_info() {
                  "signaling time per mechanics time: 1 = one clock; > 1 lets a short mechanics run drive a long "
                  "signaling run (contact weights fluctuating with the mechanics)"),
       number_key("contact_radius", "r_eq", 1.5, 0.0, kInf, "r_m, membrane elements of two cells within it are in contact (Eq. 23)"),
+      normalisation,
   };
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Juxtacrine>(c, sim);
