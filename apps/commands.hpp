@@ -10,5 +10,6 @@ void add_run_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_schema_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_ensemble_command(CLI::App& app);
 
 }  // namespace sempp::cli

@@ -1,9 +1,10 @@
-// `sempp run`, `sempp check` and `sempp schema`: scenario files.
+// `sempp run`, `sempp check` and `sempp schema`: scenario files (`sempp ensemble`: commands_ensemble.cpp).
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "sempp/core/error.hpp"
+#include "sempp/io/ensemble.hpp"
 #include "sempp/io/run.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/schema.hpp"
@@ -44,6 +45,9 @@ void add_check_command(CLI::App& app) {
     const auto simulation = io::make_simulation(loaded, *file);
     Simulation& sim = *simulation;
     sim.check_start();  // the first stage's walls and processes, before anything is reported valid
+    const io::EnsembleSpec ensemble = io::ensemble_spec(loaded.resolved, std::nullopt, {});
+    const std::vector<io::Variation> variations = io::cartesian_product(ensemble.vary);
+    io::validate_variations(*file, *overrides, ensemble.vary, variations);  // as `sempp ensemble` would
     std::cout << *file << ": valid " << s.system.dimension << "D scenario\n\ncell types (Eq. 6):\n";
     for (std::size_t t = 0; t < s.types.size(); ++t) {
       const auto& p = scaled[t];
@@ -74,6 +78,9 @@ void add_check_command(CLI::App& app) {
       if (st.dt > bound) std::cout << "  (dt above the initial stability bound)";
       std::cout << "\n";
     }
+    if (ensemble.replicas > 1 || !ensemble.vary.empty())
+      std::cout << "\nensemble (sempp ensemble): " << ensemble.replicas << " replicas x " << variations.size()
+                << " variations = " << ensemble.replicas * variations.size() << " runs\n";
   });
 }
 

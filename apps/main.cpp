@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   sempp::cli::add_params_command(app);
   sempp::cli::add_forces_command(app);
   sempp::cli::add_run_command(app);
+  sempp::cli::add_ensemble_command(app);
   sempp::cli::add_check_command(app);
   sempp::cli::add_schema_command(app);
   sempp::cli::add_render_command(app);

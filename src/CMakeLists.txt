@@ -37,6 +37,7 @@ add_library(sempp_io
   sempp/io/checkpoint.cpp
   sempp/io/run.cpp
   sempp/io/frame_reader.cpp
+  sempp/io/ensemble.cpp
 )
 target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLIB nlohmann_json::nlohmann_json)
 

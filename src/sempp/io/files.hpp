@@ -32,6 +32,9 @@ class AppendFile {
   std::uint64_t size_ = 0;  // bytes written so far, buffered included
 };
 
+// The current time, UTC, ISO 8601 ("2024-05-01T12:00:00Z"), for manifests.
+std::string now_iso();
+
 // Truncates a file to `size` bytes (resume).
 void truncate_file(const std::string& path, std::uint64_t size);
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sempp/core/error.hpp"
+#include "sempp/io/ensemble.hpp"
 #include "sempp/io/units.hpp"
 #include "sempp/sim/process.hpp"
 #include "sempp/sim/schema.hpp"
@@ -541,6 +542,25 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
   sc.output.frame_interval = num(o, "frame_interval");
   sc.output.observable_interval = num(o, "observable_interval");
   sc.output.checkpoint_interval = num(o, "checkpoint_interval");
+
+  // [ensemble] is for `sempp ensemble`; here only the form of its entries is checked.
+  if (auto* ens = R["ensemble"].as_table()) {
+    std::vector<Vary> vary;
+    const auto entries = strs(*ens, "vary");
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      const std::string at = "ensemble.vary[" + std::to_string(k) + "]";
+      try {
+        vary.push_back(parse_vary(entries[k], "\"" + entries[k] + "\""));
+      } catch (const InputError& e) {
+        r.fail(at, e.what());
+      }
+    }
+    try {
+      cartesian_product(vary);
+    } catch (const InputError& e) {
+      r.fail("ensemble.vary", e.what());
+    }
+  }
 
   if (auto* procs = R["processes"].as_table())
     for (auto&& [k, node] : *procs) {

@@ -143,6 +143,17 @@ Schema build() {
   b.number("output.checkpoint_interval", "s", 100.0, 0, kInf,
            "between checkpoints (0: only at the end of each stage, where one is always written)");
 
+  b.table(K::Fixed, "ensemble",
+          "Replicas and parameter variations for `sempp ensemble` (`sempp run` ignores this table); the command "
+          "line's --replicas and --vary replace these.");
+  b.key("ensemble.replicas", ValueKind::Integer, "",
+        "runs per variation; replica k has seed base + k (base: --seed or system.seed), the same in every variation")
+      .default_value = std::int64_t{1};
+  b.s.keys.back().min = 1;
+  b.key("ensemble.vary", ValueKind::Strings, "",
+        "varied keys, each \"KEY.PATH=V1,V2,...\" as for --vary; several: every combination")
+      .default_value = std::vector<std::string>{};
+
   b.table(K::Fixed, "processes", "One table per process, [processes.NAME], with the process's settings.");
   for (const ProcessInfo& p : process_registry()) {
     b.table(K::Fixed, "processes." + p.name, p.doc);
