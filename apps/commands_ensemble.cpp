@@ -288,7 +288,9 @@ void run_ensemble(const EnsembleOptions& o) {
   }
   const std::string started = io::now_iso();
   const std::string json_path = (fs::path(p.out) / "ensemble.json").string();
-  auto save = [&](bool complete) { io::write_file_atomic(json_path, ensemble_json(o, p, started, complete).dump(2) + "\n"); };
+  auto save = [&](bool complete) {
+    io::write_file_atomic(json_path, ensemble_json(o, p, started, complete).dump(2) + "\n");
+  };
   save(false);
 
   std::vector<Run*> todo;
@@ -297,7 +299,8 @@ void run_ensemble(const EnsembleOptions& o) {
   std::cout << "sempp: ensemble of " << count(p.runs.size(), "run") << " (" << count(p.variations.size(), "variation")
             << " x " << count(static_cast<std::size_t>(p.spec.replicas), "replica") << "), " << p.jobs
             << " at once, output in " << p.out << "\n";
-  if (todo.size() < p.runs.size()) std::cout << "sempp: " << p.runs.size() - todo.size() << " finished runs kept\n";
+  if (todo.size() < p.runs.size())
+    std::cout << "sempp: " << count(p.runs.size() - todo.size(), "finished run") << " kept\n";
   std::cout.flush();
   std::size_t ended = 0;
   run_all(todo, p.jobs, [&](Run& r) {

@@ -35,6 +35,12 @@ set_tests_properties(cli_physics PROPERTIES LABELS unit)
 add_test(NAME scenario_runs COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_run.py
                                     $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
+sempp_test(test_ensemble unit/test_ensemble.cpp)
+target_link_libraries(test_ensemble PRIVATE sempp_io)
+# `sempp ensemble` end to end: seeds, variations, summary statistics, resume, failed runs, bad input.
+add_test(NAME cli_ensemble COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_ensemble.py
+                                   $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_ensemble PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 300)
 sempp_test(test_anatomy unit/test_anatomy.cpp)
 sempp_test(test_render unit/test_render.cpp)
 target_link_libraries(test_render PRIVATE sempp_viz PkgConfig::CAIRO)
