@@ -119,6 +119,7 @@ Plan make_plan(const EnsembleOptions& o) {
   const io::LoadedScenario loaded = io::load_scenario(o.file, o.sets);
   p.spec = io::ensemble_spec(loaded.resolved, o.replicas, o.vary);
   p.variations = io::cartesian_product(p.spec.vary);
+  io::reject_set_conflicts(o.sets, p.spec.vary);
   io::validate_variations(o.file, o.sets, p.spec.vary, p.variations);
   p.base_seed = o.seed.value_or(loaded.scenario.system.seed);
   const auto max_seed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
@@ -265,7 +266,8 @@ std::string last_line(const std::string& path) {
   if (!io::file_exists(path)) return "";
   std::string text = io::read_file(path);
   while (!text.empty() && text.back() == '\n') text.pop_back();
-  return text.substr(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+  const std::size_t cut = text.find_last_of('\n');
+  return cut == std::string::npos ? text : text.substr(cut + 1);
 }
 
 std::string count(std::size_t n, const std::string& noun) {
@@ -306,7 +308,7 @@ void run_ensemble(const EnsembleOptions& o) {
   run_all(todo, p.jobs, [&](Run& r) {
     std::cout << "[" << ++ended << "/" << todo.size() << "] " << r.label() << " ";
     if (r.status == "finished") std::cout << "finished (" << seconds_text(r.wall) << ")\n";
-    else std::cout << "failed (" << r.failure << "), see " << r.log << "\n";
+    else std::cout << "failed (" << r.failure << ")" << (io::file_exists(r.log) ? ", see " + r.log : "") << "\n";
     std::cout.flush();
     save(false);
   });

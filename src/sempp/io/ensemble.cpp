@@ -169,8 +169,6 @@ EnsembleSpec ensemble_spec(const toml::table& resolved, std::optional<int> cli_r
 void validate_variations(const std::string& file, const std::vector<std::string>& overrides,
                          const std::vector<Vary>& vary, const std::vector<Variation>& variations) {
   for (const Vary& v : vary) {
-    for (const std::string& o : overrides)
-      if (o.substr(0, o.find('=')) == v.key) throw InputError(v.origin + ": " + v.key + " is also given by --set " + o);
     for (const std::string& value : v.values) {
       std::vector<std::string> with = overrides;
       with.push_back(v.key + "=" + value);
@@ -191,6 +189,12 @@ void validate_variations(const std::string& file, const std::vector<std::string>
       throw InputError("variation " + var.name + ": " + e.what());
     }
   }
+}
+
+void reject_set_conflicts(const std::vector<std::string>& overrides, const std::vector<Vary>& vary) {
+  for (const Vary& v : vary)
+    for (const std::string& o : overrides)
+      if (o.substr(0, o.find('=')) == v.key) throw InputError(v.origin + ": " + v.key + " is also given by --set " + o);
 }
 
 Table parse_table(const std::string& text, const std::string& name) {

@@ -53,6 +53,9 @@ EnsembleSpec ensemble_spec(const toml::table& resolved, std::optional<int> cli_r
 void validate_variations(const std::string& file, const std::vector<std::string>& overrides,
                          const std::vector<Vary>& vary, const std::vector<Variation>& variations);
 
+// Throws InputError when a --set override sets a varied key (which value would the runs get?).
+void reject_set_conflicts(const std::vector<std::string>& overrides, const std::vector<Vary>& vary);
+
 // A table of numbers with a header line (observables.csv).
 struct Table {
   std::vector<std::string> header;
