@@ -75,7 +75,8 @@ void add_check_command(CLI::App& app) {
         std::cout << ", processes:";
         for (const auto& p : st.processes) std::cout << " " << p;
       }
-      if (st.dt > bound) std::cout << "  (dt above the initial stability bound)";
+      if (!st.mechanics) std::cout << "  (mechanics held: nothing moves)";
+      else if (st.dt > bound) std::cout << "  (dt above the initial stability bound)";
       std::cout << "\n";
     }
     if (ensemble.replicas > 1 || !ensemble.vary.empty())

@@ -20,6 +20,14 @@ SEMPP = None
 SOURCE = None
 
 QUICK = None  # scenarios/quickstart.toml
+
+
+def seconds(value):
+    """A time of a scenario file in seconds: a number, or a string with a unit ("0.1 min")."""
+    if not isinstance(value, str):
+        return float(value)
+    number, unit = value.split()
+    return float(number) * {"s": 1.0, "ms": 1e-3, "us": 1e-6, "min": 60.0, "h": 3600.0}[unit]
 SHORT = ["--set", "stages.grow.duration=2", "--set", "stages.adhere.duration=1",
          "--set", "output.checkpoint_interval=0.5", "--set", "output.frame_interval=0.5"]
 
@@ -439,8 +447,7 @@ class EveryScenario(Base):
                 doc = tomllib.load(fh)
             args = []
             for i, st in enumerate(doc.get("stages", [])):
-                dt = float(st["dt"]) if not isinstance(st["dt"], str) else None
-                args += ["--set", f"stages.{i}.duration={20 * dt}" if dt else f"stages.{i}.duration=0.02"]
+                args += ["--set", f"stages.{i}.duration={20 * seconds(st['dt'])}"]
             with self.subTest(scenario=name):
                 sempp("check", os.path.join(folder, name), *args)
                 sempp("run", os.path.join(folder, name), "--out", self.out(name), *args)

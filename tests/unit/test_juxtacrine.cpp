@@ -342,3 +342,40 @@ TEST(JuxtacrineSingle, CheckpointResumesExactly) {
   ASSERT_EQ(a->engine().cells.size(), b->engine().cells.size());
   for (CellId c = 0; c < a->engine().cells.size(); ++c) EXPECT_EQ(a->engine().cells[c].signal, b->engine().cells[c].signal);
 }
+
+// Many-element cells (Fig. 18), shortened: 64 cells equilibrated, then held fixed. With the
+// membrane-fraction weights (50 elements: contact fractions 0.97 +- 0.04) the irregular contacts
+// alone, without added noise, grow into a pattern; with rows normalised to 1 (25 elements) every
+// row sums to 1 and the uniform state stays uniform.
+TEST(JuxtacrineMulti, IntrinsicNoiseAloneMakesAPatternOnlyWithMembraneFractions) {
+  const std::vector<std::string> membrane{"cell_types.cell.elements=50", "stages.signal.duration=700 min",
+                                          "processes.juxtacrine.normalisation=membrane"};
+  const auto series = intensity_series("juxtacrine_multi", membrane);
+  std::vector<double> I;
+  for (const auto& [t, v] : series) I.push_back(v);
+  const std::size_t p = peak_of(I);
+  std::printf("N = 50, membrane fractions: I(5 min) = %.2f, peak %.0f at %.0f min, I(700 min) = %.0f\n", I.front(),
+              I[p], series[p].first, I.back());
+  EXPECT_GT(I.front(), 1e-6);       // the contacts perturb the uniform state at once
+  EXPECT_GT(I[p], 10.0 * I.front());  // and the perturbation grows into a pattern
+  EXPECT_GT(I[p], 300.0);
+
+  const std::vector<std::string> contacts{"cell_types.cell.elements=25", "stages.signal.duration=300 min",
+                                          "processes.juxtacrine.normalisation=contacts"};
+  auto sim = load("juxtacrine_multi", contacts);
+  double worst_sum = 0.0, worst_I = 0.0;
+  std::size_t with_contacts = 0;
+  run_each_step(*sim, [&](const Simulation& s) {
+    if (s.stage() != 1 || s.stage_step() % 1000 != 0) return;
+    const Observation o = s.observe();
+    worst_I = std::max(worst_I, value_of(o, "intensity"));
+    const auto& cols = o.cell_columns;
+    const auto k_sum = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "weight_sum") - cols.begin());
+    const auto k_n = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "contacts") - cols.begin());
+    for (const auto& row : o.cells)
+      if (row.extra.at(k_n) > 0) worst_sum = std::max(worst_sum, std::abs(row.extra.at(k_sum) - 1.0)), ++with_contacts;
+  });
+  EXPECT_GT(with_contacts, 0u);
+  EXPECT_LT(worst_sum, 1e-12);
+  EXPECT_LT(worst_I, 1e-9);
+}
