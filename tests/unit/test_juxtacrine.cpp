@@ -323,6 +323,7 @@ TEST(JuxtacrineSingle, UniformStateStaysUniformAndNothingMoves) {
   });
   EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(sim->engine().elements.position, start);
+  EXPECT_EQ(value_of(sim->observe(), "contact_updates"), 1.0);  // held: the weights are computed once
   for (const Cell& c : sim->engine().cells.rows) EXPECT_NEAR(c.signal[kComplex], kSteady[kComplex], 1e-9);
 }
 

@@ -125,6 +125,7 @@ class Juxtacrine final : public Process {
     o.add_system("mean_a", alive > 0 ? mean[0] / alive : 0.0);
     o.add_system("mean_f", alive > 0 ? mean[1] / alive : 0.0);
     o.add_system("mean_b", alive > 0 ? mean[2] / alive : 0.0);
+    o.add_system("contact_updates", static_cast<double>(weight_updates_));  // weight recomputations so far
     o.add_cell_column("a", [&](CellId c) { return x[c][0]; });
     o.add_cell_column("f", [&](CellId c) { return x[c][1]; });
     o.add_cell_column("b", [&](CellId c) { return x[c][2]; });
@@ -157,7 +158,7 @@ class Juxtacrine final : public Process {
   std::uint64_t signature_ = 0;
   mutable signaling::ContactWeights weights_;
   mutable bool weights_valid_ = false;
-  mutable std::uint64_t weight_updates_ = 0;
+  mutable std::uint64_t weight_updates_ = 0;  // since the run (or its resume) began
   Rk4Workspace work_;
 };
 
@@ -171,7 +172,7 @@ ProcessInfo juxtacrine_process_info() {
              "Eq. 18 with the Hill feedback of Eq. 20 integrated by RK4 in minutes; <x>_i from the contacts of "
              "membrane elements within r_m (Eqs. 23-24, rows normalised to 1; a one-element cell's element is its "
              "membrane). Defaults: the reconstructed parameter set of docs/model.md. Observables: intensity "
-             "(Eqs. 21-22), signal_time (min), mean_a/f/b; per cell a, f, b, contacts, weight_sum.";
+             "(Eqs. 21-22), signal_time (min), mean_a/f/b, contact_updates; per cell a, f, b, contacts, weight_sum.";
   auto rate = [](std::string name, std::string unit, double def, std::string doc) {
     return number_key(std::move(name), std::move(unit), def, 0.0, kInf, std::move(doc), false);
   };
