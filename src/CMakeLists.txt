@@ -13,6 +13,7 @@ add_library(sempp
   sempp/cell/cycle.cpp
   sempp/signaling/juxtacrine.cpp
   sempp/signaling/contacts.cpp
+  sempp/rheology/plates.cpp
   sempp/sim/engine.cpp
   sempp/sim/initial_state.cpp
   sempp/sim/schema.cpp
@@ -24,6 +25,7 @@ add_library(sempp
   sempp/sim/processes/common.cpp
   sempp/sim/processes/cell_cycle.cpp
   sempp/sim/processes/juxtacrine.cpp
+  sempp/sim/processes/creep.cpp
   sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -61,4 +61,10 @@ target_compile_definitions(test_cell_cycle PRIVATE SEMPP_SOURCE_DIR="${PROJECT_S
 sempp_test(test_juxtacrine unit/test_juxtacrine.cpp)
 target_link_libraries(test_juxtacrine PRIVATE sempp_io Eigen3::Eigen)
 target_compile_definitions(test_juxtacrine PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Creep between plates: areas, load rules, layers, connectivity, the cylinder wall, the rigid plate;
+# then scenarios/creep.toml shortened end to end (creep, recovery, stresses, rules, rupture, resume).
+sempp_test(test_creep unit/test_creep.cpp)
+add_test(NAME cli_creep COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_creep.py
+                                $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_creep PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
 set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # Eigen's AVX-512 code

@@ -447,7 +447,10 @@ class EveryScenario(Base):
                 doc = tomllib.load(fh)
             args = []
             for i, st in enumerate(doc.get("stages", [])):
-                args += ["--set", f"stages.{i}.duration={20 * seconds(st['dt'])}"]
+                # 20 steps a stage; a growth stage gets 2000, enough to grow a cell that later
+                # stages can act on (the creep test tags its top and bottom layers).
+                steps = 2000 if "growth" in st.get("processes", []) else 20
+                args += ["--set", f"stages.{i}.duration={steps * seconds(st['dt'])}"]
             with self.subTest(scenario=name):
                 sempp("check", os.path.join(folder, name), *args)
                 sempp("run", os.path.join(folder, name), "--out", self.out(name), *args)

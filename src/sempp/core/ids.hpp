@@ -22,6 +22,9 @@ namespace flag {
 inline constexpr std::uint32_t kDead = 1u << 0;      // slot free, awaiting compaction
 inline constexpr std::uint32_t kFrozen = 1u << 1;    // position held fixed by the integrator
 inline constexpr std::uint32_t kMembrane = 1u << 2;  // detected membrane element
+inline constexpr std::uint32_t kPlate = 1u << 3;     // member of the rigid plate (moves with its mean displacement)
+// Flags that belong to a stage: cleared when a stage starts, set again by its constraints and processes.
+inline constexpr std::uint32_t kStageFlags = kFrozen | kPlate;
 }  // namespace flag
 
 }  // namespace sempp

@@ -32,8 +32,9 @@ struct StepResult {
   double max_displacement = 0;  // largest |y(t + dt) - y(t)| of any element (m)
 };
 
-// Advances the positions of all live, non-frozen elements. sce_drag[type] is eta of an SCE of
-// that type (used to scale a fixed D).
+// Advances the positions of all live, non-frozen elements; elements flagged kPlate move together
+// by the mean of their displacements (a rigid plate). sce_drag[type] is eta of an SCE of that
+// type (used to scale a fixed D).
 StepResult brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
                          const std::vector<double>& sce_drag, const StepInfo& info);
 

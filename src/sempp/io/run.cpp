@@ -88,6 +88,14 @@ class RunOutput final : public RunObserver {
     }
   }
 
+  void event(const Simulation& sim, const std::string& text) override {
+    const StageDef& st = sim.scenario().stages[sim.stage()];
+    std::fprintf(stderr, "%s[%s] t = %s s: %s\n", show_progress_ ? "\r\033[K" : "", st.name.c_str(),
+                 format_double(sim.engine().time()).c_str(), text.c_str());
+    manifest_["events"].push_back({{"time", sim.engine().time()}, {"stage", st.name}, {"text", text}});
+    write_manifest();
+  }
+
   void frame(const Simulation& sim) override {
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%06llu.vtp", static_cast<unsigned long long>(sim.frames_written()));

@@ -419,6 +419,9 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
     }
   }
 
+  auto check_len = [&](const std::vector<double>& v, const std::string& at) {
+    if (static_cast<int>(v.size()) != d) r.fail(at, "needs " + std::to_string(d) + " values, one per axis (got " + std::to_string(v.size()) + ")");
+  };
   if (auto* walls = R["walls"].as_table())
     for (auto&& [k, node] : *walls) {
       const toml::table& w = *node.as_table();
@@ -427,8 +430,25 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
       const std::string at = "walls." + wd.name;
       wd.axis = str(w, "axis")[0] - 'x';
       if (wd.axis >= d) r.fail(at + ".axis", "axis " + str(w, "axis") + " does not exist in " + std::to_string(d) + "D");
-      wd.position = num(w, "position");
-      wd.side = str(w, "side") == "above" ? 1 : -1;
+      wd.cylinder = str(w, "shape") == "cylinder";
+      // A plane needs position and side; a cylinder needs center and radius (and a 3D system).
+      auto need = [&](const char* key) {
+        if (!w.contains(key)) r.fail(at + "." + key, std::string("required for a ") + (wd.cylinder ? "cylinder" : "plane") + " wall");
+      };
+      auto unused = [&](const char* key) {
+        if (w.contains(key)) r.fail(at + "." + key, std::string("not used by a ") + (wd.cylinder ? "cylinder" : "plane") + " wall");
+      };
+      if (wd.cylinder) {
+        need("center"), need("radius"), unused("position"), unused("side");
+        if (d != 3) r.fail(at + ".shape", "a cylinder wall needs a 3D system");
+        if (w.contains("center")) check_len(nums(w, "center"), at + ".center");
+        wd.center = vec(nums(w, "center"));
+        wd.radius = opt_num(w, "radius").value_or(0.0);
+      } else {
+        need("position"), need("side"), unused("center"), unused("radius");
+        wd.position = opt_num(w, "position").value_or(0.0);
+        wd.side = str(w, "side") == "below" ? -1 : 1;
+      }
       wd.form = str(w, "form") == "paper" ? potentials::Lj93Form::Paper : potentials::Lj93Form::Lammps;
       wd.epsilon = num(w, "epsilon"), wd.sigma = num(w, "sigma"), wd.cutoff = num(w, "cutoff");
       wd.type = w.contains("type") ? type_of(w, at) : sc.types.front().name;
@@ -452,9 +472,6 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
       sc.constraints.push_back(cd);
     }
 
-  auto check_len = [&](const std::vector<double>& v, const std::string& at) {
-    if (static_cast<int>(v.size()) != d) r.fail(at, "needs " + std::to_string(d) + " values, one per axis (got " + std::to_string(v.size()) + ")");
-  };
   if (auto* arr = R["cells"].as_array()) {
     std::size_t i = 0;
     for (auto&& node : *arr) {

@@ -1,5 +1,6 @@
 #include "sempp/sim/engine.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <utility>
 
@@ -153,6 +154,11 @@ void Engine::compute_forces() {
 void Engine::rescan_external_forces() {
   has_external_force_ = false;
   for (const Vec3& f : elements.external_force) has_external_force_ = has_external_force_ || norm2(f) > 0.0;
+}
+
+void Engine::clear_external_forces() {
+  std::fill(elements.external_force.begin(), elements.external_force.end(), Vec3{});
+  has_external_force_ = false;
 }
 
 void Engine::set_external_force(Slot s, const Vec3& f) {

@@ -54,6 +54,8 @@ class Engine {
   void set_external_force(Slot s, const Vec3& f);
   // After the store was loaded from a checkpoint: whether any external force is set.
   void rescan_external_forces();
+  // Zeroes every external force (a stage starts: its processes set their own).
+  void clear_external_forces();
 
   // --- running ---
   void step();

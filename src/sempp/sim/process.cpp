@@ -2,6 +2,7 @@
 
 #include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/processes/cell_cycle.hpp"
+#include "sempp/sim/processes/creep.hpp"
 #include "sempp/sim/processes/growth.hpp"
 #include "sempp/sim/processes/juxtacrine.hpp"
 #include "sempp/sim/processes/remodeling.hpp"
@@ -20,6 +21,7 @@ const std::vector<ProcessInfo>& process_registry() {
       cell_pair_process_info(),
       cell_cycle_process_info(),
       juxtacrine_process_info(),
+      creep_process_info(),
   };
   return registry;
 }

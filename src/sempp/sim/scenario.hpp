@@ -52,9 +52,12 @@ struct HeterotypicDef {
 
 struct WallDef {
   std::string name;
+  bool cylinder = false;  // false: a plane normal to `axis`; true: a cylinder along `axis`
   int axis = 2;
-  double position = 0.0;  // m
-  int side = 1;           // +1: elements above the plane, -1: below
+  double position = 0.0;  // plane, m
+  int side = 1;           // plane: +1 elements above, -1 below
+  Vec3 center{};          // cylinder: a point on its axis, m
+  double radius = 0.0;    // cylinder, m (elements inside)
   potentials::Lj93Form form = potentials::Lj93Form::Lammps;
   double epsilon = 0.28;  // in u0_intra of `type`
   double sigma = 0.58;    // in r_eq of `type`

@@ -73,10 +73,15 @@ Schema build() {
   b.number("heterotypic[].strength", "", std::nullopt, 0, kInf, "u0 / sqrt(u0_intra,a u0_intra,b)").required = true;
   b.number("heterotypic[].alpha", "", std::nullopt, 0, kInf, "alpha (default: mean of the two inter_alpha)", true);
 
-  b.table(K::Named, "walls", "One table per LJ 9-3 wall (Eq. 16), [walls.NAME]; a plane normal to an axis.");
-  b.choice("walls.*.axis", {"x", "y", "z"}, std::nullopt, "normal axis of the plane").required = true;
-  b.number("walls.*.position", "m", std::nullopt, -kInf, kInf, "coordinate of the plane").required = true;
-  b.choice("walls.*.side", {"above", "below"}, std::nullopt, "where the elements are").required = true;
+  b.table(K::Named, "walls",
+          "One table per LJ 9-3 wall (Eq. 16), [walls.NAME]: a plane normal to an axis, or a cylinder around one "
+          "(3D) with the elements inside; the law acts on the distance from the surface.");
+  b.choice("walls.*.shape", {"plane", "cylinder"}, std::string("plane"), "plane, or cylinder (elements inside)");
+  b.choice("walls.*.axis", {"x", "y", "z"}, std::nullopt, "plane: its normal; cylinder: its axis").required = true;
+  b.number("walls.*.position", "m", std::nullopt, -kInf, kInf, "plane: coordinate of the plane (required)");
+  b.choice("walls.*.side", {"above", "below"}, std::nullopt, "plane: where the elements are (required)");
+  b.key("walls.*.center", ValueKind::Numbers, "m", "cylinder: a point on its axis, one value per axis (required)");
+  b.number("walls.*.radius", "m", std::nullopt, 0, kInf, "cylinder: radius (required)", true);
   b.choice("walls.*.form", {"lammps", "paper"}, std::string("lammps"),
            "lammps: eps [2/15 (s/r)^9 - (s/r)^3]; paper: 3 sqrt(3) eps [(s/r)^9 - (s/r)^3]");
   b.number("walls.*.epsilon", "u0_intra", 0.28, 0, kInf, "eps, in units of u0_intra of `type`");

@@ -29,9 +29,12 @@ Wall wall_of(const WallDef& w, const Scenario& s, const std::vector<potentials::
   const int t = std::max(0, s.type_index(w.type));
   Wall out;
   out.name = w.name;
+  out.shape = w.cylinder ? Wall::Shape::Cylinder : Wall::Shape::Plane;
   out.axis = w.axis;
   out.position = w.position;
   out.side = w.side;
+  out.center = w.center;
+  out.radius = w.radius;
   out.law = {w.form, w.epsilon * scaled[t].u0, w.sigma * scaled[t].r_eq, w.cutoff * scaled[t].r_eq};
   return out;
 }
@@ -174,10 +177,13 @@ void Simulation::apply_stage_settings() {
     std::size_t behind = 0;
     for (Slot i = 0; i < e.elements.slots(); ++i)
       behind += e.elements.alive(i) && e.elements.kind[i] == ElementKind::Sce && w.distance(e.elements.position[i]) <= 0.0;
-    if (behind > 0)
+    if (behind > 0) {
+      const std::string where = w.shape == Wall::Shape::Plane
+                                    ? std::string(1, "xyz"[w.axis]) + (w.side > 0 ? " < " : " > ") + format_double(w.position) + " m"
+                                    : "outside the cylinder of radius " + format_double(w.radius) + " m";
       throw InputError("walls." + w.name + ": " + std::to_string(behind) + " elements are on the wrong side of the wall (" +
-                       "xyz"[w.axis] + (w.side > 0 ? " < " : " > ") + format_double(w.position) +
-                       " m) when stage \"" + st.name + "\" starts; move the cells or the wall");
+                       where + ") when stage \"" + st.name + "\" starts; move the cells or the wall");
+    }
   }
   e.walls() = walls;
   const bool overridden = st.noise.temperature || st.noise.diffusion;
@@ -186,10 +192,12 @@ void Simulation::apply_stage_settings() {
 }
 
 void Simulation::apply_constraints() {
-  // Freeze constraints select the elements inside their slab when the stage starts.
+  // Freeze constraints select the elements inside their slab when the stage starts. What belongs to
+  // the previous stage (stage flags, external forces) is dropped; processes set theirs again.
   const StageDef& st = scenario_.stages[stage_];
   ElementStore& s = engine_->elements;
-  for (Slot i = 0; i < s.slots(); ++i) s.flags[i] &= ~flag::kFrozen;
+  for (Slot i = 0; i < s.slots(); ++i) s.flags[i] &= ~flag::kStageFlags;
+  engine_->clear_external_forces();
   for (const ConstraintDef& c : scenario_.constraints) {
     if (std::find(st.constraints.begin(), st.constraints.end(), c.name) == st.constraints.end()) continue;
     for (Slot i = 0; i < s.slots(); ++i) {
@@ -222,6 +230,8 @@ void Simulation::run(RunObserver& observer) {
         // they computed for this step; the first step of a later stage is the state the previous
         // stage ended with, so it is not written again.
         for (Process* p : active) p->step(*this);
+        for (const std::string& text : events_) observer.event(*this, text);
+        events_.clear();
         if (s > 0 || stage_ == 0) {
           const bool edge = s == 0 || s == n;
           if (out.frames && (edge || due(st.frame_interval.value_or(out.frame_interval), s))) {

@@ -30,6 +30,8 @@ struct RunObserver {
   virtual void observables(const Simulation&) {}
   virtual void checkpoint(const Simulation&) {}
   virtual void progress(const Simulation&) {}  // every step; cheap
+  // Something a process found worth telling the user (a rupture, ...), at the current time.
+  virtual void event(const Simulation&, const std::string& /*text*/) {}
 };
 
 // Whole-system and per-cell observables (built-in columns first, then the processes').
@@ -81,6 +83,9 @@ class Simulation {
 
   Observation observe() const;
 
+  // Reported to the observer after the processes of the current step ("creep: top layer detached").
+  void report_event(std::string text) { events_.push_back(std::move(text)); }
+
   // Checks what would fail at the first step (box too small for the cutoff, elements behind a wall
   // of the current stage) so that it is reported as bad input before a run starts.
   void check_start();
@@ -107,6 +112,7 @@ class Simulation {
   std::uint64_t stage_step_ = 0;
   std::uint64_t frames_ = 0;
   bool resumed_ = false;
+  std::vector<std::string> events_;  // reported, not yet passed to the observer
 };
 
 // Engine parameters a scenario implies (for `sempp check` and tests).

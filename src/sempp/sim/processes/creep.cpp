@@ -1,0 +1,220 @@
+#include "sempp/sim/processes/creep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "sempp/core/bytes.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/rheology/plates.hpp"
+#include "sempp/sim/processes/common.hpp"
+#include "sempp/sim/simulation.hpp"
+
+namespace sempp {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string text_of(const ProcessConfig& c, const std::string& key, std::string fallback) {
+  const auto it = c.find(key);
+  if (it == c.end()) return fallback;
+  const auto* s = std::get_if<std::string>(&it->second);
+  return s ? *s : fallback;
+}
+
+std::vector<std::string> texts_of(const ProcessConfig& c, const std::string& key, std::vector<std::string> fallback) {
+  const auto it = c.find(key);
+  if (it == c.end()) return fallback;
+  const auto* s = std::get_if<std::vector<std::string>>(&it->second);
+  return s ? *s : fallback;
+}
+
+rheology::LoadRule rule_of(const std::string& name) {
+  if (name == "printed") return rheology::LoadRule::Printed;
+  if (name == "force") return rheology::LoadRule::Force;
+  return rheology::LoadRule::Plate;
+}
+
+bool contains(const std::vector<ElementId>& sorted, ElementId id) {
+  return std::binary_search(sorted.begin(), sorted.end(), id);
+}
+
+class Creep final : public Process {
+ public:
+  Creep(const ProcessConfig& c, Simulation& sim)
+      : axis_(static_cast<int>(text_of(c, "axis", "z")[0] - 'x')),
+        rule_(rule_of(text_of(c, "rule", "plate"))),
+        stress_(config_number(c, "stress", 0.0)),
+        force_(config_number(c, "force", 0.0)),
+        loaded_stages_(texts_of(c, "loaded_stages", {"load"})),
+        check_interval_(config_number(c, "check_interval", 0.1)),
+        min_piece_fraction_(config_number(c, "min_piece", 0.02)) {
+    const Scenario& sc = sim.scenario();
+    const potentials::ScaledParams& p = sim.scaled().front();
+    r_eq_ = p.r_eq;
+    layer_ = config_number(c, "layer", r_eq_);
+    link_ = radius_per_type(sim, config_number(c, "link", 1.5), "processes.creep.link").front();
+    if (axis_ >= sc.system.dimension)
+      throw InputError("processes.creep.axis: axis " + text_of(c, "axis", "z") + " does not exist in " +
+                       std::to_string(sc.system.dimension) + "D");
+    if (rule_ == rheology::LoadRule::Force && !config_has(c, "force"))
+      throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
+    for (const std::string& name : loaded_stages_) {
+      const auto st = std::find_if(sc.stages.begin(), sc.stages.end(), [&](const StageDef& s) { return s.name == name; });
+      if (st == sc.stages.end() || std::find(st->processes.begin(), st->processes.end(), "creep") == st->processes.end())
+        throw InputError("processes.creep.loaded_stages: no stage named \"" + name + "\" runs the creep process");
+    }
+  }
+
+  void begin_stage(Simulation& sim) override {
+    Engine& e = sim.engine();
+    ElementStore& s = e.elements;
+    if (!tagged_) {
+      rheology::Layers layers = rheology::select_layers(s, axis_, layer_);
+      if (layers.top.empty() || layers.bottom.empty())
+        throw InputError("processes.creep.layer: no elements in the top or bottom layer (thickness " +
+                         format_double(layer_) + " m); the cell is thinner than two layers");
+      bottom_ = std::move(layers.bottom), top_ = std::move(layers.top);
+      tagged_ = true;
+      sim.report_event("creep: " + std::to_string(bottom_.size()) + " bottom and " + std::to_string(top_.size()) +
+                       " top-layer elements tagged (layer " + format_double(layer_) + " m)");
+    }
+    const std::vector<Slot> top = slots_of(s, top_), bottom = slots_of(s, bottom_);
+    for (Slot i : bottom) s.flags[i] |= flag::kFrozen;
+    for (Slot i : top) s.flags[i] |= flag::kPlate;
+    const StageDef& st = sim.scenario().stages[sim.stage()];
+    const bool loaded = std::find(loaded_stages_.begin(), loaded_stages_.end(), st.name) != loaded_stages_.end();
+    area_ = rheology::projected_area(s, top, axis_);
+    load_ = loaded ? rheology::load_per_element(rule_, stress_, area_, top.size(), r_eq_, force_) : 0.0;
+    stress_now_ = loaded && rule_ != rheology::LoadRule::Force ? stress_ : 0.0;
+    Vec3 f{};
+    f[axis_] = load_;  // away from the bottom layer: tension
+    for (Slot i : top) e.set_external_force(i, f);
+    if (loaded && std::isnan(h0_)) h0_ = height(s);
+  }
+
+  void step(Simulation& sim) override {
+    if (ruptured_ || !sim.due_now(check_interval_)) return;
+    Engine& e = sim.engine();
+    const ElementStore& s = e.elements;
+    const auto min_piece = std::max<std::size_t>(2, static_cast<std::size_t>(min_piece_fraction_ * static_cast<double>(s.live())));
+    const rheology::Connectivity c =
+        rheology::connectivity(s, e.current_neighbor_list(), e.config().box, link_, min_piece);
+    pieces_ = c.pieces;
+    std::ostringstream why;
+    if (c.plate_links == 0)
+      why << "top layer detached (no element within " << format_double(link_) << " m of it)";
+    else if (c.pieces > 1)
+      why << "the cell split into " << c.pieces << " pieces of at least " << min_piece << " elements";
+    else
+      return;
+    ruptured_ = true;
+    rupture_time_ = e.time();
+    sim.report_event("creep: rupture, " + why.str() + "; strain is no longer reported");
+  }
+
+  void observe(const Simulation& sim, Observation& o) const override {
+    const ElementStore& s = sim.engine().elements;
+    const double top = tagged_ ? rheology::mean_coordinate(s, slots_of(s, top_), axis_) : kNaN;
+    const double bottom = tagged_ ? rheology::mean_coordinate(s, slots_of(s, bottom_), axis_) : kNaN;
+    const double h = top - bottom;
+    o.add_system("strain", !ruptured_ && !std::isnan(h0_) ? (h - h0_) / h0_ : kNaN);
+    o.add_system("height", h);
+    o.add_system("top", top);
+    o.add_system("bottom", bottom);
+    o.add_system("stress", stress_now_);
+    o.add_system("plate_stress", rheology::implied_stress(load_, top_.size(), area_));
+    o.add_system("load", load_);
+    o.add_system("plate_area", area_);
+    o.add_system("top_elements", static_cast<double>(top_.size()));
+    o.add_system("bottom_elements", static_cast<double>(bottom_.size()));
+    o.add_system("pieces", static_cast<double>(pieces_));
+    o.add_system("ruptured", ruptured_ ? 1.0 : 0.0);
+  }
+
+  std::string save() const override {
+    ByteWriter w;
+    w.put(tagged_), w.put(ruptured_), w.put(h0_), w.put(area_), w.put(load_), w.put(stress_now_);
+    w.put(rupture_time_), w.put(static_cast<std::uint64_t>(pieces_));
+    w.put_vector(bottom_), w.put_vector(top_);
+    return std::move(w.bytes());
+  }
+
+  void load(std::string_view in) override {
+    ByteReader r(in, "creep state");
+    tagged_ = r.get<bool>(), ruptured_ = r.get<bool>();
+    h0_ = r.get<double>(), area_ = r.get<double>(), load_ = r.get<double>(), stress_now_ = r.get<double>();
+    rupture_time_ = r.get<double>(), pieces_ = static_cast<std::size_t>(r.get<std::uint64_t>());
+    r.get_vector(bottom_), r.get_vector(top_);
+  }
+
+ private:
+  static std::vector<Slot> slots_of(const ElementStore& s, const std::vector<ElementId>& ids) {
+    std::vector<Slot> out;
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && contains(ids, s.id[i])) out.push_back(i);
+    return out;
+  }
+
+  double height(const ElementStore& s) const {
+    return rheology::mean_coordinate(s, slots_of(s, top_), axis_) - rheology::mean_coordinate(s, slots_of(s, bottom_), axis_);
+  }
+
+  // Settings.
+  int axis_;
+  rheology::LoadRule rule_;
+  double stress_, force_;
+  std::vector<std::string> loaded_stages_;
+  double check_interval_, min_piece_fraction_;
+  double r_eq_ = 0.0, layer_ = 0.0, link_ = 0.0;
+  // State.
+  bool tagged_ = false, ruptured_ = false;
+  std::vector<ElementId> bottom_, top_;
+  double h0_ = kNaN;                   // height when the load was first applied (m)
+  double area_ = 0.0;                  // projected area of the top layer at the stage start (m^2)
+  double load_ = 0.0, stress_now_ = 0.0;  // N per top element, nominal Pa
+  double rupture_time_ = kNaN;
+  std::size_t pieces_ = 0;
+};
+
+}  // namespace
+
+ProcessInfo creep_process_info() {
+  ProcessInfo info;
+  info.name = "creep";
+  info.doc = "Creep test between two plates (Sec. 4.1): when the first stage listing it starts, the SCEs within "
+             "`layer` of the lowest and the highest along `axis` are tagged; then the bottom layer is held fixed and "
+             "the top layer moves as one rigid plate (each element: the mean force f^ plus its load share), loaded "
+             "in `loaded_stages` by `stress` under `rule`. Strain = (h - h0) / h0, h between the layers' mean "
+             "positions, h0 when the load is first applied. A rupture (top layer detached, or the cell in several "
+             "pieces) is reported and ends the strain column (nan).";
+  KeySpec axis = key_spec("axis", ValueKind::String, "", "pulling direction (the plates' normal)");
+  axis.choices = {"x", "y", "z"}, axis.default_value = std::string("z");
+  KeySpec rule = key_spec("rule", ValueKind::String, "",
+                          "load per top-layer element: plate = stress x projected area of the top layer / elements "
+                          "(a real plate); printed = stress pi r_eq^2 (Sec. 4.1 as printed); force = `force`");
+  rule.choices = {"plate", "printed", "force"}, rule.default_value = std::string("plate");
+  KeySpec stages = key_spec("loaded_stages", ValueKind::Strings, "", "stages in which the load is applied");
+  stages.default_value = std::vector<std::string>{"load"};
+  info.keys = {
+      axis,
+      number_key("layer", "m", std::nullopt, 0.0, kInf, "thickness of the tagged layers (default: r_eq)"),
+      rule,
+      number_key("stress", "Pa", 0.0, 0.0, kInf, "sigma, applied in the loaded stages", false),
+      number_key("force", "N", std::nullopt, 0.0, kInf, "force per top-layer element (rule = \"force\")", false),
+      stages,
+      number_key("link", "r_eq", 1.5, 0.0, kInf, "two elements closer than this are connected (rupture detection)"),
+      number_key("min_piece", "", 0.02, 0.0, 1.0,
+                 "a separate piece counts as a rupture from this fraction of the elements on", false),
+      number_key("check_interval", "s", 0.1, 0.0, kInf, "time between rupture checks (0: every step)", false),
+  };
+  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+    return std::make_unique<Creep>(c, sim);
+  };
+  return info;
+}
+
+}  // namespace sempp
