@@ -244,6 +244,46 @@ class ColonyFigure(unittest.TestCase):
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 
+    def test_creep_figure_reads_the_summary_and_fits_the_power_law(self):
+        # A synthetic summary: unloaded 1 s, loaded 7 s with strain = J0 sigma t^0.24, then 4 s of
+        # recovery to 40 % of the end-of-load strain; rows every 0.01 s.
+        tmp = tempfile.mkdtemp()
+        try:
+            path = os.path.join(tmp, "summary.csv")
+            with open(path, "w", newline="") as fh:
+                w = csv.writer(fh)
+                w.writerow(["processes.creep.stress", "row", "time_mean", "time_sd", "strain_mean", "strain_sd",
+                            "stress_mean", "stress_sd", "ruptured_mean", "ruptured_sd"])
+                for sigma in ("6.59", "15"):
+                    sg = float(sigma)
+                    for k in range(1201):
+                        t = 0.01 * k
+                        if t <= 1.0:
+                            strain, stress = float("nan"), 0.0
+                        elif t <= 8.0 + 1e-9:
+                            strain, stress = 1e-3 * sg * (t - 1.0) ** 0.24, sg
+                        else:
+                            strain, stress = 0.4 * 1e-3 * sg * 7.0 ** 0.24, 0.0
+                        w.writerow([sigma, k, t, 0, strain, 0, stress, 0, 0, 0])
+            png = os.path.join(tmp, "creep.png")
+            p = subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "figures", "creep.py"), png,
+                                "processes.creep.stress", path + "=synthetic"], text=True, capture_output=True)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertTrue(is_png(png), png)
+            table = [line.split("|")[1:-1] for line in p.stdout.splitlines() if line.startswith("| synthetic")]
+            self.assertEqual(len(table), 2)
+            for cells, sigma in zip(table, (6.59, 15.0)):
+                self.assertAlmostEqual(float(cells[3]), 1e-3 * sigma * 7.0 ** 0.24, places=4)  # end of load
+                self.assertAlmostEqual(float(cells[4]), 1e-3 * 7.0 ** 0.24, places=3)          # compliance
+                self.assertAlmostEqual(float(cells[5]), 0.4, places=3)                         # residual
+                self.assertAlmostEqual(float(cells[6]), 0.24, places=3)                        # exponent
+            header, rows = read_csv(os.path.splitext(png)[0] + ".csv")
+            self.assertIn("synthetic_15_strain", header)
+            self.assertEqual(float(rows[0][header.index("synthetic_15_time")]), 0.0)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 if __name__ == "__main__":
     SEMPP, SOURCE = sys.argv[1], sys.argv[2]
     unittest.main(argv=[sys.argv[0]], verbosity=2)

@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""Creep curves (Figs. 10-11): strain against time since the load was applied, one curve per
+variation of each ensemble, from DIR/summary.csv of `sempp ensemble` (replica means), plus a
+table of what the docs report: end-of-load strain, compliance, residual strain after unloading,
+the power-law exponent of the loading curve (Desprat et al. 2005: J ~ t^0.24), fluctuations.
+
+    tools/figures/creep.py OUT.png KEY SUMMARY[=LABEL]... [--title TEXT]
+
+KEY is the varied key (a column of summary.csv). Curves of the second and later summaries are
+dashed, dotted, ..."""
+import argparse
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_io  # noqa: E402
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def curves(summary, key):
+    """{value: rows} with rows the dicts of summary.csv (floats) in time order."""
+    out = {}
+    with open(summary, newline="") as fh:
+        for row in csv.DictReader(fh):
+            out.setdefault(row[key], []).append({k: float(v) for k, v in row.items() if k != key})
+    return out
+
+
+def power_law_exponent(t, j):
+    """Least-squares slope of log j against log t (points with t > 0 and j > 0)."""
+    pts = [(math.log(a), math.log(b)) for a, b in zip(t, j) if a > 0 and b > 0]
+    if len(pts) < 3:
+        return math.nan
+    mx = sum(x for x, _ in pts) / len(pts)
+    my = sum(y for _, y in pts) / len(pts)
+    sxx = sum((x - mx) ** 2 for x, _ in pts)
+    return sum((x - mx) * (y - my) for x, y in pts) / sxx if sxx > 0 else math.nan
+
+
+def roughness(values, width):
+    """Root mean square of values minus their centred moving mean over `width` points."""
+    h = width // 2
+    res = [values[i] - sum(values[i - h:i + h + 1]) / (2 * h + 1) for i in range(h, len(values) - h)]
+    return math.sqrt(sum(r * r for r in res) / len(res)) if res else math.nan
+
+
+def load_onset(rows):
+    """Time the load was applied: that of the last unloaded row before the first loaded one (a
+    loaded stage's first row is the state the previous stage ended with); None if never loaded."""
+    for prev, r in zip(rows, rows[1:]):
+        if r["stress_mean"] > 0:
+            return prev["time_mean"]
+    return None
+
+
+def analyse(rows):
+    """Creep numbers of one curve (strain 0 at the load onset by definition)."""
+    t0 = load_onset(rows)
+    if t0 is None:
+        return None
+    loaded = [r for r in rows if r["stress_mean"] > 0]
+    t1 = loaded[-1]["time_mean"]
+    sigma = loaded[0]["stress_mean"]
+    after = [r for r in rows if r["time_mean"] > t1]
+    dt = loaded[1]["time_mean"] - loaded[0]["time_mean"] if len(loaded) > 1 else math.nan
+    window = max(3, int(round(0.5 / dt))) if dt == dt and dt > 0 else 3
+    strain_load = [r["strain_mean"] for r in loaded]
+    rupture = next((r["time_mean"] - t0 for r in rows if r["time_mean"] >= t0 and r.get("ruptured_mean", 0) > 0), None)
+    end = strain_load[-1]
+    return {
+        "sigma": sigma,
+        "end_of_load": end,
+        "compliance": end / sigma,
+        "residual": after[-1]["strain_mean"] / end if after and end == end and end != 0 else math.nan,
+        "exponent": power_law_exponent([r["time_mean"] - t0 for r in loaded], strain_load),
+        "roughness": roughness(strain_load[len(strain_load) // 2:], window),
+        "rupture": rupture,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("key")
+    ap.add_argument("summaries", nargs="+", metavar="SUMMARY[=LABEL]")
+    ap.add_argument("--title", default="")
+    a = ap.parse_args()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    columns = []
+    styles = ["-", "--", ":", "-."]
+    print("| ensemble | " + a.key + " | sigma (Pa) | strain, end of load | compliance (1/Pa) | residual after unloading | "
+          "power-law exponent | roughness | rupture (s after load) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for k, spec in enumerate(a.summaries):
+        path, _, label = spec.partition("=")
+        label = label or os.path.basename(os.path.dirname(os.path.abspath(path)))
+        data = curves(path, a.key)
+        if not data:
+            sys.exit(f"{path}: no rows for key {a.key}")
+        for n, (value, rows) in enumerate(data.items()):
+            stats = analyse(rows)
+            if stats is None:
+                sys.exit(f"{path}: {a.key} = {value} has no loaded rows (stress_mean > 0)")
+            t0 = load_onset(rows)
+            pts = [(0.0, 0.0)] + [(r["time_mean"] - t0, r["strain_mean"]) for r in rows if r["time_mean"] > t0]
+            t, s = [p[0] for p in pts], [p[1] for p in pts]
+            ax.plot(t, s, styles[k % len(styles)], color=f"C{n}", lw=1.2,
+                    label=f"{label}: {a.key.split('.')[-1]} = {value}")
+            columns += [(f"{label}_{value}_time", t), (f"{label}_{value}_strain", s)]
+            r = stats["rupture"]
+            print(f"| {label} | {value} | {stats['sigma']:g} | {stats['end_of_load']:.4f} | {stats['compliance']:.3g} | "
+                  f"{stats['residual']:.3f} | {stats['exponent']:.3f} | {stats['roughness']:.2e} | "
+                  f"{'-' if r is None else f'{r:.2f}'} |")
+    ax.set_xlabel("time since the load was applied (s)")
+    ax.set_ylabel("strain (h - h0) / h0")
+    ax.set_title(a.title)
+    ax.legend(fontsize=7, ncol=2)
+    figure_io.save(a.out, fig, columns)
+
+
+if __name__ == "__main__":
+    main()
