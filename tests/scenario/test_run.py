@@ -403,6 +403,26 @@ class BadInput(Base):
         self.expect_error(self.BASE + wall, "walls.floor:", "elements are on the wrong side of the wall",
                           'when stage "relax" starts')
 
+    def test_wall_shapes_need_their_own_keys(self):
+        self.expect_error(self.BASE + '[walls.w]\naxis = "y"\nside = "above"\n',
+                          "walls.w.position: required for a plane wall")
+        self.expect_error(self.BASE + '[walls.w]\nshape = "cylinder"\naxis = "y"\ncenter = [0.0, 0.0]\nradius = "9 um"\n',
+                          "walls.w.shape: a cylinder wall needs a 3D system")
+        ball = self.BASE.replace("dimension = 2", "dimension = 3").replace("center = [0.0, 0.0]", "center = [0.0, 0.0, 0.0]")
+        self.expect_error(ball + '[walls.w]\nshape = "cylinder"\naxis = "z"\ncenter = [0.0, 0.0, 0.0]\nposition = 1.0\nradius = "9 um"\n',
+                          "walls.w.position: not used by a cylinder wall")
+        self.expect_error(ball + '[walls.w]\nshape = "cylinder"\naxis = "z"\ncenter = ["30 um", 0.0, 0.0]\nradius = "9 um"\n',
+                          "walls.w:", "elements are on the wrong side of the wall (outside the cylinder of radius 9e-06 m)")
+
+    def test_creep_settings_are_checked(self):
+        ball = self.BASE.replace("dimension = 2", "dimension = 3").replace("center = [0.0, 0.0]", "center = [0.0, 0.0, 0.0]")
+        creep = ball.replace('dt = 1e-3\n', 'dt = 1e-3\nprocesses = ["creep"]\n')
+        self.expect_error(creep, 'processes.creep.loaded_stages: no stage named "load" runs the creep process')
+        self.expect_error(creep + '[processes.creep]\nloaded_stages = ["relax"]\nrule = "force"\n',
+                          'processes.creep.force: required with rule = "force"')
+        self.expect_error(creep.replace("dimension = 3", "dimension = 2").replace("[0.0, 0.0, 0.0]", "[0.0, 0.0]") +
+                          '[processes.creep]\nloaded_stages = ["relax"]\n', "processes.creep.axis: axis z does not exist in 2D")
+
     def test_remodeling_processes_need_their_companions(self):
         migrate = self.BASE.replace('dt = 1e-3\n', 'dt = 1e-3\nprocesses = ["migration"]\n')
         self.expect_error(migrate, 'stages.relax.processes: "migration" needs "polarity" in the same stage')
