@@ -10,6 +10,7 @@ option(SEMPP_BUILD_TESTS "Build the test suite" ON)
 option(SEMPP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SEMPP_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
 option(SEMPP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SEMPP_LAMMPS "Build sempp-lammps (Debian's liblammps-dev and OpenMPI)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SemppOptions)
@@ -27,6 +28,9 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(SEMPP_LAMMPS)
+  add_subdirectory(lammps)
+endif()
 
 if(SEMPP_BUILD_TESTS)
   enable_testing()

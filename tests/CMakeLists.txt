@@ -68,3 +68,18 @@ add_test(NAME cli_creep COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli
                                 $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_creep PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
 set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # Eigen's AVX-512 code
+
+# sempp-lammps (SEMPP_LAMMPS=ON): pair_style sem against the native forces on 1 and 2 MPI ranks.
+if(SEMPP_LAMMPS)
+  add_executable(test_lammps_pair lammps/test_pair_sem.cpp)
+  target_link_libraries(test_lammps_pair PRIVATE sempp_lammps_styles GTest::gtest)
+  foreach(np 1 2)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lammps_np${np})
+    add_test(NAME lammps_pair_forces_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe $<TARGET_FILE:test_lammps_pair>
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lammps_np${np})
+    # OpenMPI refuses root unless told (CI containers run as root); one OpenMP thread per rank.
+    set_tests_properties(lammps_pair_forces_np${np} PROPERTIES LABELS unit
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
+endif()

@@ -2,6 +2,7 @@
 // Which law acts between two given elements, with what phi and cutoff: the one definition used
 // by the force loop, the energy, the neighbour list and the test oracles.
 #include <cmath>
+#include <cstdint>
 
 #include "sempp/core/element_store.hpp"
 #include "sempp/forces/pair_table.hpp"
@@ -16,21 +17,40 @@ struct ResolvedPair {
   potentials::NucleusShift shift{};
 };
 
-inline ResolvedPair resolve_pair(const ElementStore& s, const PairTable& pt, Slot i, Slot j) {
+// What the choice of law needs to know about one element, wherever it is stored (the native
+// element store, or per-atom arrays under LAMMPS).
+struct PairMember {
+  std::uint64_t cell = 0;
+  int type = 0;
+  ElementKind kind = ElementKind::Sce;
+  double phi = 1.0;
+  PhiState phi_state = PhiState::Steady;
+  double radius = 0.0;  // nucleus radius (m)
+};
+
+inline ResolvedPair resolve_pair(const PairTable& pt, const PairMember& a, const PairMember& b) {
   ResolvedPair p;
-  p.law = &pt.law(s.cell[i] == s.cell[j], s.type[i], s.type[j]);
-  p.phi = s.phi[i] * s.phi[j];
-  const bool ni = s.kind[i] == ElementKind::Nucleus, nj = s.kind[j] == ElementKind::Nucleus;
-  p.nucleus = ni || nj;
+  p.law = &pt.law(a.cell == b.cell, a.type, b.type);
+  p.phi = a.phi * b.phi;
+  const bool na = a.kind == ElementKind::Nucleus, nb = b.kind == ElementKind::Nucleus;
+  p.nucleus = na || nb;
   if (p.nucleus) {
-    const double radius_sum = (ni ? s.radius[i] : 0.0) + (nj ? s.radius[j] : 0.0);
+    const double radius_sum = (na ? a.radius : 0.0) + (nb ? b.radius : 0.0);
     // SCE-nucleus: n_sft = R - r_eq; nucleus-nucleus: R_a + R_b - r_eq (contact at R_a + R_b).
-    const Slot owner = ni ? i : j;
-    p.shift = {radius_sum - p.law->r_eq, pt.nucleus_r_min(s.type[owner]) * p.law->r_eq};
+    const int owner = na ? a.type : b.type;
+    p.shift = {radius_sum - p.law->r_eq, pt.nucleus_r_min(owner) * p.law->r_eq};
   } else {
-    p.depolymerizing = s.phi_state[i] == PhiState::Depolymerizing || s.phi_state[j] == PhiState::Depolymerizing;
+    p.depolymerizing = a.phi_state == PhiState::Depolymerizing || b.phi_state == PhiState::Depolymerizing;
   }
   return p;
+}
+
+inline PairMember pair_member(const ElementStore& s, Slot i) {
+  return {s.cell[i], s.type[i], s.kind[i], s.phi[i], s.phi_state[i], s.radius[i]};
+}
+
+inline ResolvedPair resolve_pair(const ElementStore& s, const PairTable& pt, Slot i, Slot j) {
+  return resolve_pair(pt, pair_member(s, i), pair_member(s, j));
 }
 
 // Interaction range of the pair (m).

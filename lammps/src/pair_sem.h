@@ -1,0 +1,48 @@
+#pragma once
+// pair_style sem FILE: the SEM++ pair laws (F_m, F_p1, F_p2, nucleus; Eqs. 7-15) of the sempp
+// scenario FILE, evaluated by the native engine's own functions (forces/pair_resolve.hpp).
+//
+//   pair_style sem tissue.toml
+//   pair_coeff * *
+//   fix props all property/atom d_phi i_phistate d_radius ghost yes   (optional)
+//
+// LAMMPS atom type k is the scenario's cell type k - 1 (in file order); the molecule id is the
+// cell: two atoms of one molecule interact by the intra-cell law, others by the inter-cell law.
+// Per-atom phi (default 1), phi state (0 steady, 1 polymerizing, 2 depolymerizing) and nucleus
+// radius (> 0: a nucleus element) come from property/atom vectors d_phi, i_phistate, d_radius
+// when they exist. Units: `units si` (m, J, N), like the scenario.
+#include <string>
+#include <vector>
+
+#include "pair.h"
+#include "sempp/forces/pair_table.hpp"
+
+namespace sempp::lammps {
+
+class PairSem : public LAMMPS_NS::Pair {
+ public:
+  explicit PairSem(LAMMPS_NS::LAMMPS* lmp);
+  ~PairSem() override;
+
+  void compute(int eflag, int vflag) override;
+  void settings(int narg, char** arg) override;
+  void coeff(int narg, char** arg) override;
+  void init_style() override;
+  double init_one(int i, int j) override;
+
+  static LAMMPS_NS::Pair* create(LAMMPS_NS::LAMMPS* lmp) { return new PairSem(lmp); }
+
+ private:
+  void allocate();
+  [[noreturn]] void fail(const std::string& message);
+  // Per-atom property vectors (nullptr when absent).
+  const double* phi_ = nullptr;
+  const int* phi_state_ = nullptr;
+  const double* radius_ = nullptr;
+
+  PairTable table_;
+  std::string scenario_path_;
+  double reach_ = 0.0;  // largest interaction range of any pair present (m)
+};
+
+}  // namespace sempp::lammps
