@@ -1,11 +1,16 @@
 #include "register.h"
 
+#include "fix_sem_bd.h"
 #include "force.h"
 #include "lammps.h"
+#include "modify.h"
 #include "pair_sem.h"
 
 namespace sempp::lammps {
 
-void register_styles(LAMMPS_NS::LAMMPS* lmp) { (*lmp->force->pair_map)["sem"] = &PairSem::create; }
+void register_styles(LAMMPS_NS::LAMMPS* lmp) {
+  (*lmp->force->pair_map)["sem"] = &PairSem::create;
+  (*lmp->modify->fix_map)["sem/bd"] = &FixSemBd::create;
+}
 
 }  // namespace sempp::lammps

@@ -2,25 +2,13 @@
 
 #include <cmath>
 
-#include "sempp/integrate/rng.hpp"
-
 namespace sempp {
 
 namespace {
 
-// Eq. 5 for one element: (dt / eta_i) F_i + sqrt(2 D_i dt) xi_i.
 Vec3 displacement(const ElementStore& s, Slot i, const Vec3& force, int dim, const Noise& noise,
                   const std::vector<double>& sce_drag, const StepInfo& info) {
-  const double eta = s.drag[i];
-  Vec3 dx = (info.dt / eta) * force;
-  if (noise.mode != Noise::Mode::Off) {
-    const double d = noise.mode == Noise::Mode::Temperature ? kBoltzmann * noise.temperature / eta
-                                                            : noise.diffusion * sce_drag[s.type[i]] / eta;
-    const double amp = std::sqrt(2.0 * d * info.dt);
-    const auto xi = rng::normals({info.seed, rng::Stream::BrownianNoise, info.step, s.id[i]});
-    for (int a = 0; a < dim; ++a) dx[a] += amp * xi[a];
-  }
-  return dx;
+  return brownian_displacement(force, s.drag[i], sce_drag[s.type[i]], s.id[i], dim, noise, info);
 }
 
 }  // namespace

@@ -5,11 +5,13 @@
 //
 // with either D_i = k_B T / eta_i (temperature) or a fixed D for SCEs (D_i = D eta_SCE / eta_i for
 // heavier elements such as the nucleus). The noise is keyed by (seed, step, element id).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "sempp/core/box.hpp"
 #include "sempp/core/element_store.hpp"
+#include "sempp/integrate/rng.hpp"
 
 namespace sempp {
 
@@ -31,6 +33,22 @@ struct StepResult {
   Slot bad = kNoSlot;         // first slot whose new position would not be finite (it keeps its old one)
   double max_displacement = 0;  // largest |y(t + dt) - y(t)| of any element (m)
 };
+
+// Eq. 5 for one element: (dt / eta) F + sqrt(2 D dt) xi, xi keyed by (seed, step, id). eta_sce is
+// the drag of an SCE of the element's type (a fixed D is that of an SCE: D eta_sce / eta). The
+// native engine and fix sem/bd (LAMMPS) both step with this function.
+inline Vec3 brownian_displacement(const Vec3& force, double eta, double eta_sce, ElementId id, int dim,
+                                  const Noise& noise, const StepInfo& info) {
+  Vec3 dx = (info.dt / eta) * force;
+  if (noise.mode != Noise::Mode::Off) {
+    const double d = noise.mode == Noise::Mode::Temperature ? kBoltzmann * noise.temperature / eta
+                                                            : noise.diffusion * eta_sce / eta;
+    const double amp = std::sqrt(2.0 * d * info.dt);
+    const auto xi = rng::normals({info.seed, rng::Stream::BrownianNoise, info.step, id});
+    for (int a = 0; a < dim; ++a) dx[a] += amp * xi[a];
+  }
+  return dx;
+}
 
 // Advances the positions of all live, non-frozen elements; elements flagged kPlate move together
 // by the mean of their displacements (a rigid plate). sce_drag[type] is eta of an SCE of that
