@@ -55,6 +55,7 @@ class Creep(unittest.TestCase):
         cls.runs = {}
         for name, extra in {"s15": ["--set", "processes.creep.stress=15"],
                             "s6": ["--set", "processes.creep.stress=6.59"],
+                            "flow": ["--set", "processes.creep.stress=40"],
                             "printed": ["--set", "processes.creep.stress=15", "--set", "processes.creep.rule=printed"]}.items():
             out = os.path.join(cls.tmp, name)
             cls.runs[name] = (run(out, *extra), table(out), out)
@@ -77,6 +78,19 @@ class Creep(unittest.TestCase):
         self.assertGreater(after, 0.3 * loaded)                  # delayed, not instantaneous: viscoelastic
         self.assertLess(strain_at(rows, RECOVER_END), 0.2 * loaded)
         self.assertTrue(all(r["ruptured"] == 0 and r["pieces"] == 1 for r in rows if r["stage"] >= 2))
+
+    def test_plastic_flow_is_reported_when_the_rate_does_not_decay(self):
+        proc, rows, _ = self.runs["flow"]
+        self.assertIn("plastic flow, not creep", proc.stderr)
+        self.assertEqual(rows[-1]["flowing"], 1.0)
+        self.assertEqual(rows[-1]["ruptured"], 0.0)
+        # the same verdict from the table: the last second's rise above 0.1 times the first second's
+        first = strain_at(rows, LOAD_START + 1.0)
+        last = strain_at(rows, LOAD_END) - strain_at(rows, LOAD_END - 1.0)
+        self.assertGreater(last, 0.1 * first)
+        for name in ("s15", "s6"):  # creep, not flow
+            self.assertNotIn("plastic flow", self.runs[name][0].stderr)
+            self.assertEqual(self.runs[name][1][-1]["flowing"], 0.0)
 
     def test_strain_grows_with_stress_at_a_similar_compliance(self):
         e15 = strain_at(self.runs["s15"][1], LOAD_END)

@@ -252,8 +252,8 @@ class ColonyFigure(unittest.TestCase):
             path = os.path.join(tmp, "summary.csv")
             with open(path, "w", newline="") as fh:
                 w = csv.writer(fh)
-                w.writerow(["processes.creep.stress", "row", "time_mean", "time_sd", "strain_mean", "strain_sd",
-                            "stress_mean", "stress_sd", "ruptured_mean", "ruptured_sd"])
+                w.writerow(["processes.creep.stress", "replicas", "time", "strain_mean", "strain_sd",
+                            "stress_mean", "stress_sd", "ruptured_mean", "ruptured_sd"])  # as sempp ensemble writes it
                 for sigma in ("6.59", "15"):
                     sg = float(sigma)
                     for k in range(1201):
@@ -264,7 +264,7 @@ class ColonyFigure(unittest.TestCase):
                             strain, stress = 1e-3 * sg * (t - 1.0) ** 0.24, sg
                         else:
                             strain, stress = 0.4 * 1e-3 * sg * 7.0 ** 0.24, 0.0
-                        w.writerow([sigma, k, t, 0, strain, 0, stress, 0, 0, 0])
+                        w.writerow([sigma, 1, t, strain, 0, stress, 0, 0, 0])
             png = os.path.join(tmp, "creep.png")
             p = subprocess.run([PYTHON, os.path.join(SOURCE, "tools", "figures", "creep.py"), png,
                                 "processes.creep.stress", path + "=synthetic"], text=True, capture_output=True)
@@ -276,7 +276,9 @@ class ColonyFigure(unittest.TestCase):
                 self.assertAlmostEqual(float(cells[3]), 1e-3 * sigma * 7.0 ** 0.24, places=4)  # end of load
                 self.assertAlmostEqual(float(cells[4]), 1e-3 * 7.0 ** 0.24, places=3)          # compliance
                 self.assertAlmostEqual(float(cells[5]), 0.4, places=3)                         # residual
-                self.assertAlmostEqual(float(cells[6]), 0.24, places=3)                        # exponent
+                self.assertAlmostEqual(float(cells[6]), 0.24, places=3)                        # exponent t < 1 s
+                self.assertAlmostEqual(float(cells[7]), 0.24, places=3)                        # exponent t > 1 s
+                self.assertEqual(cells[9].strip(), "creep")
             header, rows = read_csv(os.path.splitext(png)[0] + ".csv")
             self.assertIn("synthetic_15_strain", header)
             self.assertEqual(float(rows[0][header.index("synthetic_15_time")]), 0.0)

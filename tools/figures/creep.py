@@ -2,7 +2,9 @@
 """Creep curves (Figs. 10-11): strain against time since the load was applied, one curve per
 variation of each ensemble, from DIR/summary.csv of `sempp ensemble` (replica means), plus a
 table of what the docs report: end-of-load strain, compliance, residual strain after unloading,
-the power-law exponent of the loading curve (Desprat et al. 2005: J ~ t^0.24), fluctuations.
+the log-log slope of the loading curve before and after 1 s (a power law J ~ t^0.24, Desprat et
+al. 2005, has the same slope in both), fluctuations, and the response (creep, plastic flow as
+reported by the run's `flowing`, rupture).
 
     tools/figures/creep.py OUT.png KEY SUMMARY[=LABEL]... [--title TEXT]
 
@@ -55,8 +57,25 @@ def load_onset(rows):
     loaded stage's first row is the state the previous stage ended with); None if never loaded."""
     for prev, r in zip(rows, rows[1:]):
         if r["stress_mean"] > 0:
-            return prev["time_mean"]
+            return prev["time"]
     return None
+
+
+def rate_ratio(loaded, t0):
+    """Strain rate over the last second of the load over that of its first second (0 at t0)."""
+    t1 = loaded[-1]["time"]
+    span = min(1.0, 0.5 * (t1 - t0))
+    if span <= 0:
+        return math.nan
+    first = next(r["strain_mean"] for r in loaded if r["time"] >= t0 + span - 1e-9)
+    before_end = next(r["strain_mean"] for r in loaded if r["time"] >= t1 - span - 1e-9)
+    return (loaded[-1]["strain_mean"] - before_end) / first if first > 0 else math.nan
+
+
+def split_at(loaded, t0, lo, hi):
+    """(times since t0, strains) of the loaded rows with lo < t - t0 <= hi."""
+    pts = [(r["time"] - t0, r["strain_mean"]) for r in loaded if lo < r["time"] - t0 <= hi]
+    return [p[0] for p in pts], [p[1] for p in pts]
 
 
 def analyse(rows):
@@ -65,20 +84,25 @@ def analyse(rows):
     if t0 is None:
         return None
     loaded = [r for r in rows if r["stress_mean"] > 0]
-    t1 = loaded[-1]["time_mean"]
+    t1 = loaded[-1]["time"]
     sigma = loaded[0]["stress_mean"]
-    after = [r for r in rows if r["time_mean"] > t1]
-    dt = loaded[1]["time_mean"] - loaded[0]["time_mean"] if len(loaded) > 1 else math.nan
+    after = [r for r in rows if r["time"] > t1]
+    dt = loaded[1]["time"] - loaded[0]["time"] if len(loaded) > 1 else math.nan
     window = max(3, int(round(0.5 / dt))) if dt == dt and dt > 0 else 3
     strain_load = [r["strain_mean"] for r in loaded]
-    rupture = next((r["time_mean"] - t0 for r in rows if r["time_mean"] >= t0 and r.get("ruptured_mean", 0) > 0), None)
+    rupture = next((r["time"] - t0 for r in rows if r["time"] >= t0 and r.get("ruptured_mean", 0) > 0), None)
     end = strain_load[-1]
     return {
         "sigma": sigma,
         "end_of_load": end,
         "compliance": end / sigma,
         "residual": after[-1]["strain_mean"] / end if after and end == end and end != 0 else math.nan,
-        "exponent": power_law_exponent([r["time_mean"] - t0 for r in loaded], strain_load),
+        # d ln(strain) / d ln(t) before and after 1 s: equal for a power law, the second ~0 for saturation
+        "exponent_early": power_law_exponent(*split_at(loaded, t0, 0.0, 1.0)),
+        "exponent_late": power_law_exponent(*split_at(loaded, t0, 1.0, math.inf)),
+        # the run's own verdict, or the same test on the curve: the rate of the last second of the
+        # load above 0.1 times that of the first second (processes.creep.flow_ratio's default)
+        "flowing": rows[-1].get("flowing_mean", 0.0) > 0 or rate_ratio(loaded, t0) > 0.1,
         "roughness": roughness(strain_load[len(strain_load) // 2:], window),
         "rupture": rupture,
     }
@@ -95,8 +119,8 @@ def main():
     columns = []
     styles = ["-", "--", ":", "-."]
     print("| ensemble | " + a.key + " | sigma (Pa) | strain, end of load | compliance (1/Pa) | residual after unloading | "
-          "power-law exponent | roughness | rupture (s after load) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "exponent, t < 1 s | exponent, t > 1 s | roughness | response |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for k, spec in enumerate(a.summaries):
         path, _, label = spec.partition("=")
         label = label or os.path.basename(os.path.dirname(os.path.abspath(path)))
@@ -108,15 +132,16 @@ def main():
             if stats is None:
                 sys.exit(f"{path}: {a.key} = {value} has no loaded rows (stress_mean > 0)")
             t0 = load_onset(rows)
-            pts = [(0.0, 0.0)] + [(r["time_mean"] - t0, r["strain_mean"]) for r in rows if r["time_mean"] > t0]
+            pts = [(0.0, 0.0)] + [(r["time"] - t0, r["strain_mean"]) for r in rows if r["time"] > t0]
             t, s = [p[0] for p in pts], [p[1] for p in pts]
             ax.plot(t, s, styles[k % len(styles)], color=f"C{n}", lw=1.2,
                     label=f"{label}: {a.key.split('.')[-1]} = {value}")
             columns += [(f"{label}_{value}_time", t), (f"{label}_{value}_strain", s)]
             r = stats["rupture"]
+            response = f"rupture at {r:.2f} s" if r is not None else "plastic flow" if stats["flowing"] else "creep"
             print(f"| {label} | {value} | {stats['sigma']:g} | {stats['end_of_load']:.4f} | {stats['compliance']:.3g} | "
-                  f"{stats['residual']:.3f} | {stats['exponent']:.3f} | {stats['roughness']:.2e} | "
-                  f"{'-' if r is None else f'{r:.2f}'} |")
+                  f"{stats['residual']:.3f} | {stats['exponent_early']:.3f} | {stats['exponent_late']:.3f} | "
+                  f"{stats['roughness']:.2e} | {response} |")
     ax.set_xlabel("time since the load was applied (s)")
     ax.set_ylabel("strain (h - h0) / h0")
     ax.set_title(a.title)

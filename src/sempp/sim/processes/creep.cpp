@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -51,7 +52,8 @@ class Creep final : public Process {
         force_(config_number(c, "force", 0.0)),
         loaded_stages_(texts_of(c, "loaded_stages", {"load"})),
         check_interval_(config_number(c, "check_interval", 0.1)),
-        min_piece_fraction_(config_number(c, "min_piece", 0.02)) {
+        min_piece_fraction_(config_number(c, "min_piece", 0.02)),
+        flow_ratio_(config_number(c, "flow_ratio", 0.1)) {
     const Scenario& sc = sim.scenario();
     const potentials::ScaledParams& p = sim.scaled().front();
     r_eq_ = p.r_eq;
@@ -94,12 +96,18 @@ class Creep final : public Process {
     f[axis_] = load_;  // away from the bottom layer: tension
     for (Slot i : top) e.set_external_force(i, f);
     if (loaded && std::isnan(h0_)) h0_ = height(s);
+    loaded_ = loaded;
+    samples_.clear();
   }
 
   void step(Simulation& sim) override {
     if (ruptured_ || !sim.due_now(check_interval_)) return;
     Engine& e = sim.engine();
     const ElementStore& s = e.elements;
+    if (loaded_) {
+      samples_.push_back({e.time(), height(s)});
+      if (sim.stage_step() == sim.stage_steps(sim.stage())) report_flow(sim);
+    }
     const auto min_piece = std::max<std::size_t>(2, static_cast<std::size_t>(min_piece_fraction_ * static_cast<double>(s.live())));
     const rheology::Connectivity c =
         rheology::connectivity(s, e.current_neighbor_list(), e.config().box, link_, min_piece);
@@ -114,6 +122,28 @@ class Creep final : public Process {
     ruptured_ = true;
     rupture_time_ = e.time();
     sim.report_event("creep: rupture, " + why.str() + "; strain is no longer reported");
+  }
+
+  // At the end of a loaded stage: creep when the strain rate of its last second has fallen below
+  // flow_ratio times that of its first second; otherwise the cell flows (plastic deformation).
+  void report_flow(Simulation& sim) {
+    if (samples_.size() < 4) return;
+    const double t0 = samples_.front().time, t1 = samples_.back().time;
+    const double span = std::min(1.0, 0.5 * (t1 - t0));
+    auto at = [&](double t) {  // height at the first sample at or after t
+      return std::find_if(samples_.begin(), samples_.end(), [&](const Sample& p) { return p.time >= t - 1e-12; })->height;
+    };
+    const double first = (at(t0 + span) - samples_.front().height) / span;
+    const double last = (samples_.back().height - at(t1 - span)) / span;
+    if (first > 0.0 && last > flow_ratio_ * first) {
+      flowing_ = true;
+      char msg[200];
+      std::snprintf(msg, sizeof msg,
+                    "creep: the strain rate did not decay under load (%.3g /s in the last %.3g s, %.3g /s in the "
+                    "first): plastic flow, not creep",
+                    last / h0_, span, first / h0_);
+      sim.report_event(msg);
+    }
   }
 
   void observe(const Simulation& sim, Observation& o) const override {
@@ -133,6 +163,7 @@ class Creep final : public Process {
     o.add_system("bottom_elements", static_cast<double>(bottom_.size()));
     o.add_system("pieces", static_cast<double>(pieces_));
     o.add_system("ruptured", ruptured_ ? 1.0 : 0.0);
+    o.add_system("flowing", flowing_ ? 1.0 : 0.0);
   }
 
   std::string save() const override {
@@ -140,6 +171,7 @@ class Creep final : public Process {
     w.put(tagged_), w.put(ruptured_), w.put(h0_), w.put(area_), w.put(load_), w.put(stress_now_);
     w.put(rupture_time_), w.put(static_cast<std::uint64_t>(pieces_));
     w.put_vector(bottom_), w.put_vector(top_);
+    w.put(loaded_), w.put(flowing_), w.put_vector(samples_);
     return std::move(w.bytes());
   }
 
@@ -149,6 +181,8 @@ class Creep final : public Process {
     h0_ = r.get<double>(), area_ = r.get<double>(), load_ = r.get<double>(), stress_now_ = r.get<double>();
     rupture_time_ = r.get<double>(), pieces_ = static_cast<std::size_t>(r.get<std::uint64_t>());
     r.get_vector(bottom_), r.get_vector(top_);
+    loaded_ = r.get<bool>(), flowing_ = r.get<bool>();
+    r.get_vector(samples_);
   }
 
  private:
@@ -168,7 +202,7 @@ class Creep final : public Process {
   rheology::LoadRule rule_;
   double stress_, force_;
   std::vector<std::string> loaded_stages_;
-  double check_interval_, min_piece_fraction_;
+  double check_interval_, min_piece_fraction_, flow_ratio_;
   double r_eq_ = 0.0, layer_ = 0.0, link_ = 0.0;
   // State.
   bool tagged_ = false, ruptured_ = false;
@@ -178,6 +212,11 @@ class Creep final : public Process {
   double load_ = 0.0, stress_now_ = 0.0;  // N per top element, nominal Pa
   double rupture_time_ = kNaN;
   std::size_t pieces_ = 0;
+  bool loaded_ = false, flowing_ = false;
+  struct Sample {
+    double time, height;  // s, m
+  };
+  std::vector<Sample> samples_;  // every check_interval of the current loaded stage
 };
 
 }  // namespace
@@ -190,7 +229,8 @@ ProcessInfo creep_process_info() {
              "the top layer moves as one rigid plate (each element: the mean force f^ plus its load share), loaded "
              "in `loaded_stages` by `stress` under `rule`. Strain = (h - h0) / h0, h between the layers' mean "
              "positions, h0 when the load is first applied. A rupture (top layer detached, or the cell in several "
-             "pieces) is reported and ends the strain column (nan).";
+             "pieces) is reported and ends the strain column (nan); a loaded stage whose strain rate did not decay "
+             "is reported as plastic flow (observable flowing).";
   KeySpec axis = key_spec("axis", ValueKind::String, "", "pulling direction (the plates' normal)");
   axis.choices = {"x", "y", "z"}, axis.default_value = std::string("z");
   KeySpec rule = key_spec("rule", ValueKind::String, "",
@@ -209,7 +249,11 @@ ProcessInfo creep_process_info() {
       number_key("link", "r_eq", 1.5, 0.0, kInf, "two elements closer than this are connected (rupture detection)"),
       number_key("min_piece", "", 0.02, 0.0, 1.0,
                  "a separate piece counts as a rupture from this fraction of the elements on", false),
-      number_key("check_interval", "s", 0.1, 0.0, kInf, "time between rupture checks (0: every step)", false),
+      number_key("check_interval", "s", 0.1, 0.0, kInf, "time between rupture checks and strain samples (0: every step)", false),
+      number_key("flow_ratio", "", 0.1, 0.0, kInf,
+                 "plastic flow is reported when a loaded stage ends with a strain rate (last second) above this "
+                 "fraction of its first second's",
+                 false),
   };
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Creep>(c, sim);
