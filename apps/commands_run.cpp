@@ -1,10 +1,14 @@
-// `sempp run`, `sempp check` and `sempp schema`: scenario files (`sempp ensemble`: commands_ensemble.cpp).
+// `sempp run`, `sempp check`, `sempp schema` and `sempp lammps-data`: scenario files (`sempp ensemble`:
+// commands_ensemble.cpp).
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "sempp/core/error.hpp"
+#include "sempp/io/checkpoint.hpp"
 #include "sempp/io/ensemble.hpp"
+#include "sempp/io/files.hpp"
+#include "sempp/io/lammps_data.hpp"
 #include "sempp/io/run.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/schema.hpp"
@@ -88,6 +92,28 @@ void add_check_command(CLI::App& app) {
 void add_schema_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("schema", "Print the reference of every scenario key (Markdown)");
   cmd->callback([] { std::cout << scenario_schema().markdown(); });
+}
+
+void add_lammps_data_command(CLI::App& app) {
+  auto file = std::make_shared<std::string>();
+  auto state = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  auto pad = std::make_shared<double>(10e-6);
+  CLI::App* cmd = app.add_subcommand(
+      "lammps-data", "Write a scenario's initial state, or a run's checkpoint, as a LAMMPS data file for sempp-lammps");
+  cmd->add_option("file", *file, "Scenario file (TOML); its laws are what pair_style sem reads")->required();
+  cmd->add_option("--state", *state, "Checkpoint of a run of this scenario (DIR/checkpoint/state.ckpt) instead of its initial state");
+  cmd->add_option("-o,--out", *out, "Data file to write")->required();
+  cmd->add_option("--pad", *pad, "Margin around the elements along open axes (m, default 1e-5)");
+  cmd->add_option("--set", *overrides, "Override a value: KEY.PATH=VALUE (repeatable)")->take_all();
+  cmd->callback([file, state, out, overrides, pad] {
+    const io::LoadedScenario loaded = io::load_scenario(*file, *overrides);
+    const auto sim = io::make_simulation(loaded, *file);
+    if (!state->empty()) sim->load_state(io::decode_checkpoint(io::read_file(*state), *state).state);
+    io::write_file_atomic(*out, io::lammps_data(sim->engine(), "sempp " SEMPP_VERSION " state of " + *file, *pad));
+    std::cout << "sempp: " << sim->engine().elements.live() << " elements written to " << *out << "\n";
+  });
 }
 
 }  // namespace sempp::cli

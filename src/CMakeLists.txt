@@ -43,6 +43,7 @@ add_library(sempp_io
   sempp/io/run.cpp
   sempp/io/frame_reader.cpp
   sempp/io/ensemble.cpp
+  sempp/io/lammps_data.cpp
 )
 target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLIB nlohmann_json::nlohmann_json)
 

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <vector>
 
 #include "atom.h"
@@ -20,6 +19,7 @@
 #include "register.h"
 #include "sempp/forces/pair_resolve.hpp"
 #include "sempp/io/files.hpp"
+#include "sempp/io/lammps_data.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
 
@@ -71,21 +71,8 @@ Fixture build(const std::string& dir, const std::string& name, bool phi_states) 
   return fx;
 }
 
-// LAMMPS data file: atom id = element id + 1, molecule = cell + 1, type = cell type + 1; a
-// Properties section with phi, phi state and nucleus radius (fix property/atom).
 void write_data(const Fixture& fx) {
-  const ElementStore& s = fx.sim->engine().elements;
-  std::ofstream out(fx.data);
-  out.precision(17);
-  out << "sempp test configuration\n\n" << s.live() << " atoms\n1 atom types\n\n";
-  out << "-1e-4 1e-4 xlo xhi\n-1e-4 1e-4 ylo yhi\n-1e-4 1e-4 zlo zhi\n\nAtoms # molecular\n\n";
-  for (Slot i = 0; i < s.slots(); ++i)
-    out << s.id[i] + 1 << ' ' << s.cell[i] + 1 << ' ' << s.type[i] + 1 << ' ' << s.position[i].x << ' '
-        << s.position[i].y << ' ' << s.position[i].z << '\n';
-  out << "\nProperties\n\n";
-  for (Slot i = 0; i < s.slots(); ++i)
-    out << s.id[i] + 1 << ' ' << s.phi[i] << ' ' << static_cast<int>(s.phi_state[i]) << ' '
-        << (s.kind[i] == ElementKind::Nucleus ? s.radius[i] : 0.0) << '\n';
+  io::write_file_atomic(fx.data, io::lammps_data(fx.sim->engine(), "sempp test configuration", 1e-5));
 }
 
 // Runs the data file through sempp-lammps: `steps` steps of fix sem/bd (0: forces only). Returns
@@ -98,7 +85,7 @@ std::vector<double> run_lammps(const Fixture& fx, int steps, bool positions) {
                                      "fix props all property/atom d_phi i_phistate d_radius ghost yes",
                                      "read_data " + fx.data + " fix props NULL Properties",
                                      "pair_style sem " + fx.scenario, "pair_coeff * *", "mass * 1.0",
-                                     "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"};
+                                     "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"};  // boundary f: the data file pads the box
   if (steps > 0) script.insert(script.end(), {"fix bd all sem/bd " + fx.scenario, "timestep 1e-3"});
   script.push_back("run " + std::to_string(steps));
   for (const std::string& line : script) lmp->input->one(line);
