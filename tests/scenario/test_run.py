@@ -333,6 +333,37 @@ class Resume(Base):
         self.assertEqual(rows[0]["time"], 0.0)
 
 
+class LammpsData(Base):
+    def atoms(self, path):
+        """{atom id: (molecule, type, x, y, z)} and {atom id: (phi, state, radius)} of a data file."""
+        lines = slurp(path, "r").splitlines()
+        atoms_at, props_at = lines.index("Atoms # molecular"), lines.index("Properties")
+        atoms = {int(l.split()[0]): tuple(map(float, l.split()[1:])) for l in lines[atoms_at + 2:props_at - 1]}
+        props = {int(l.split()[0]): tuple(map(float, l.split()[1:])) for l in lines[props_at + 2:] if l.strip()}
+        count = int(next(l for l in lines if l.endswith(" atoms")).split()[0])
+        return count, atoms, props
+
+    def test_initial_state_and_checkpoint_become_data_files(self):
+        data = os.path.join(self.tmp, "initial.data")
+        p = sempp("lammps-data", QUICK, "-o", data)
+        count, atoms, props = self.atoms(data)
+        self.assertEqual(count, len(atoms))
+        self.assertEqual(set(atoms), set(props))
+        self.assertIn(f"{count} elements written", p.stdout)
+        run = self.out()
+        sempp("run", QUICK, "--out", run, *SHORT)
+        data = os.path.join(self.tmp, "end.data")
+        sempp("lammps-data", QUICK, "--state", os.path.join(run, "checkpoint", "state.ckpt"), "-o", data)
+        count, atoms, props = self.atoms(data)
+        _, rows = read_csv(os.path.join(run, "observables.csv"))
+        self.assertEqual(count, rows[-1]["elements"])           # the grown state, not the initial one
+        self.assertEqual(len({a[0] for a in atoms.values()}), int(rows[-1]["cells"]))  # molecules = cells
+        self.assertTrue(all(0.0 < p[0] <= 1.0 and p[2] == 0.0 for p in props.values()))
+        p = sempp("lammps-data", QUICK, "--state", os.path.join(self.tmp, "missing.ckpt"), "-o", data, check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("missing.ckpt", p.stderr)
+
+
 class BadInput(Base):
     BASE = ('[system]\ndimension = 2\n[cell_types.cell]\nelements = 20\n[[cells]]\ncenter = [0.0, 0.0]\n'
             '[[stages]]\nname = "relax"\nduration = 0.01\ndt = 1e-3\n')
