@@ -118,6 +118,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     columns = []
     styles = ["-", "--", ":", "-."]
+    colors = {}  # one colour per value of KEY, the same in every ensemble
     print("| ensemble | " + a.key + " | sigma (Pa) | strain, end of load | compliance (1/Pa) | residual after unloading | "
           "exponent, t < 1 s | exponent, t > 1 s | roughness | response |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -127,14 +128,15 @@ def main():
         data = curves(path, a.key)
         if not data:
             sys.exit(f"{path}: no rows for key {a.key}")
-        for n, (value, rows) in enumerate(data.items()):
+        for value, rows in data.items():
             stats = analyse(rows)
             if stats is None:
                 sys.exit(f"{path}: {a.key} = {value} has no loaded rows (stress_mean > 0)")
             t0 = load_onset(rows)
             pts = [(0.0, 0.0)] + [(r["time"] - t0, r["strain_mean"]) for r in rows if r["time"] > t0]
             t, s = [p[0] for p in pts], [p[1] for p in pts]
-            ax.plot(t, s, styles[k % len(styles)], color=f"C{n}", lw=1.2,
+            colour = colors.setdefault(value, f"C{len(colors) % 10}")
+            ax.plot(t, s, styles[k % len(styles)], color=colour, lw=1.2,
                     label=f"{label}: {a.key.split('.')[-1]} = {value}")
             columns += [(f"{label}_{value}_time", t), (f"{label}_{value}_strain", s)]
             r = stats["rupture"]

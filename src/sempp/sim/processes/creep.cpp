@@ -101,12 +101,13 @@ class Creep final : public Process {
   }
 
   void step(Simulation& sim) override {
-    if (ruptured_ || !sim.due_now(check_interval_)) return;
+    const bool last = sim.stage_step() == sim.stage_steps(sim.stage());
+    if (ruptured_ || !(sim.due_now(check_interval_) || last)) return;
     Engine& e = sim.engine();
     const ElementStore& s = e.elements;
     if (loaded_) {
       samples_.push_back({e.time(), height(s)});
-      if (sim.stage_step() == sim.stage_steps(sim.stage())) report_flow(sim);
+      if (last) report_flow(sim);
     }
     const auto min_piece = std::max<std::size_t>(2, static_cast<std::size_t>(min_piece_fraction_ * static_cast<double>(s.live())));
     const rheology::Connectivity c =
