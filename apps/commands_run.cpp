@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "sempp/core/error.hpp"
+#include "sempp/forces/stability.hpp"
 #include "sempp/io/ensemble.hpp"
 #include "sempp/io/run.hpp"
 #include "sempp/io/scenario_file.hpp"
@@ -44,7 +45,10 @@ void add_check_command(CLI::App& app) {
     const EngineConfig cfg = engine_config(s, scaled);
     const auto simulation = io::make_simulation(loaded, *file);
     Simulation& sim = *simulation;
-    sim.check_start();  // the first stage's walls and processes, before anything is reported valid
+    // The first stage's walls and processes and every stage's time step, before anything is
+    // reported valid.
+    const std::vector<std::string> warnings = sim.check_start();
+    for (const std::string& w : warnings) std::cerr << "sempp: warning: " << w << "\n";
     const io::EnsembleSpec ensemble = io::ensemble_spec(loaded.resolved, std::nullopt, {});
     const std::vector<io::Variation> variations = io::cartesian_product(ensemble.vary);
     io::validate_variations(*file, *overrides, ensemble.vary, variations);  // as `sempp ensemble` would
@@ -66,7 +70,11 @@ void add_check_command(CLI::App& app) {
               << " elements\n";
     const double bound = sim.engine().stable_time_step();
     std::cout << "stability bound of the initial state (noise-free Euler, docs/model.md): dt < "
-              << format_double(bound) << " s\n\nstages:\n";
+              << format_double(bound) << " s\n";
+    const TimeStepLimits limits = time_step_limits(cfg.pairs, cfg.sce_drag, s.system.dimension);
+    std::cout << "stability estimate from the stiffest law (docs/hardening.md): dt < " << format_double(limits.packed)
+              << " s for close-packed elements (a warning above), an isolated pair diverges above "
+              << format_double(limits.pair) << " s (refused)\n\nstages:\n";
     for (std::size_t k = 0; k < s.stages.size(); ++k) {
       const StageDef& st = s.stages[k];
       std::cout << "  " << k << " " << st.name << ": " << format_double(st.duration) << " s, dt = " << format_double(st.dt)

@@ -5,6 +5,7 @@ add_library(sempp
   sempp/potentials/potentials.cpp
   sempp/forces/pair_table.cpp
   sempp/forces/forces.cpp
+  sempp/forces/stability.cpp
   sempp/neighbors/cell_grid.cpp
   sempp/neighbors/verlet_list.cpp
   sempp/integrate/brownian.cpp
@@ -14,6 +15,7 @@ add_library(sempp
   sempp/signaling/juxtacrine.cpp
   sempp/signaling/contacts.cpp
   sempp/sim/engine.cpp
+  sempp/sim/guards.cpp
   sempp/sim/initial_state.cpp
   sempp/sim/schema.cpp
   sempp/sim/scenario_schema.cpp

@@ -48,7 +48,7 @@ class ByteReader {
   template <class T>
   void get_vector(std::vector<T>& v) {
     const auto n = get<std::uint64_t>();
-    need(n * sizeof(T));
+    if (n > (in_.size() - at_) / sizeof(T)) throw RuntimeError(what_ + ": truncated data");  // no overflow in n * sizeof
     v.resize(n);
     if (n) std::memcpy(v.data(), in_.data() + at_, n * sizeof(T));
     at_ += n * sizeof(T);
@@ -64,7 +64,7 @@ class ByteReader {
 
  private:
   void need(std::size_t n) const {
-    if (at_ + n > in_.size()) throw RuntimeError(what_ + ": truncated data");
+    if (n > in_.size() - at_) throw RuntimeError(what_ + ": truncated data");
   }
   std::string_view in_;
   std::string what_;

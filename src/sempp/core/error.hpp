@@ -1,6 +1,8 @@
 #pragma once
 // Error types. InputError: the user's input is invalid (one line: what, where, what is allowed).
 // RuntimeError: a run cannot continue (non-finite position, unwritable output, ...).
+// GuardError: a numerical guard stopped the run (non-finite position, too large a step); the
+// state it stopped in is worth a final frame.
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +14,10 @@ struct InputError : std::runtime_error {
 
 struct RuntimeError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+struct GuardError : RuntimeError {
+  using RuntimeError::RuntimeError;
 };
 
 // Throws InputError "NAME must be RANGE (got VALUE)" unless ok.

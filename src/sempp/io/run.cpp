@@ -35,7 +35,8 @@ std::string duration_text(double seconds) {
 
 class RunOutput final : public RunObserver {
  public:
-  RunOutput(std::string dir, const LoadedScenario& loaded, const RunOptions& options, const Checkpoint* resume)
+  RunOutput(std::string dir, const LoadedScenario& loaded, const RunOptions& options, const Checkpoint* resume,
+            const std::vector<std::string>& warnings)
       : dir_(std::move(dir)), scenario_json_(to_json_text(loaded.resolved)), options_(options) {
     const bool resuming = resume != nullptr;
     if (resuming) {
@@ -61,6 +62,7 @@ class RunOutput final : public RunObserver {
     manifest_["seed"] = loaded.scenario.system.seed;
     manifest_["threads"] = omp_get_max_threads();
     manifest_["status"] = "running";
+    manifest_["warnings"] = warnings;
     write_manifest();
     show_progress_ = options.progress.value_or(::isatty(STDERR_FILENO) == 1);
     write_file_atomic(path("scenario.toml"), to_toml_text(loaded.resolved) + "\n");
@@ -93,6 +95,7 @@ class RunOutput final : public RunObserver {
     std::snprintf(name, sizeof name, "frames/frame_%06llu.vtp", static_cast<unsigned long long>(sim.frames_written()));
     write_file_atomic(path(name), vtp_frame(sim));
     frames_.emplace_back(sim.engine().time(), fs::path(name).filename().string());
+    last_frame_ = path(name);
     write_file_atomic(path("frames/trajectory.pvd"), pvd_collection(frames_));
   }
 
@@ -182,6 +185,7 @@ class RunOutput final : public RunObserver {
   }
 
   void mark_resumed_stage(std::size_t stage) { resumed_stage_ = stage; }
+  const std::string& last_frame() const { return last_frame_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -198,6 +202,7 @@ class RunOutput final : public RunObserver {
   std::unique_ptr<AppendFile> observables_, cells_;
   bool header_written_ = false;
   std::vector<std::pair<double, std::string>> frames_;
+  std::string last_frame_;
   bool show_progress_ = false;
   Clock::time_point stage_clock_ = Clock::now(), last_print_{};
   std::uint64_t stage_first_step_ = 0, calls_ = 0;
@@ -269,13 +274,19 @@ void run_scenario(const RunOptions& options) {
   const std::unique_ptr<Simulation> simulation = make_simulation(loaded, options.scenario_path);
   Simulation& sim = *simulation;
   if (resume) sim.load_state(resume->state);
-  sim.check_start();  // the lists (box size) and the first stage's walls, before any output exists
+  // The lists (box size), the first stage's walls and the time steps, before any output exists.
+  const std::vector<std::string> warnings = sim.check_start();
+  for (const std::string& w : warnings) std::cerr << "sempp: warning: " << w << "\n";
   prepare_directory(dir, options.resume, options.force);
 
-  RunOutput out(dir, loaded, options, resume ? &*resume : nullptr);
+  RunOutput out(dir, loaded, options, resume ? &*resume : nullptr, warnings);
   if (resume) out.mark_resumed_stage(sim.stage());
   try {
     sim.run(out);
+  } catch (const GuardError& e) {  // Simulation::run wrote the state it stopped in as a frame
+    const std::string message = std::string(e.what()) + "; final frame: " + out.last_frame();
+    out.fail(message);
+    throw GuardError(message);
   } catch (const std::exception& e) {
     out.fail(e.what());
     throw;

@@ -368,6 +368,7 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
   else sc.system.noise.temperature = num(sys, "temperature");
   sc.system.seed = static_cast<std::uint64_t>(sys["seed"].value<std::int64_t>().value());
   sc.system.skin = num(sys, "skin");
+  sc.system.max_step_displacement = num(sys, "max_step_displacement");
 
   // cell types, in alphabetical order of their names (TOML tables are unordered)
   toml::table* types = R["cell_types"].as_table();

@@ -11,6 +11,7 @@ namespace sempp {
 Engine::Engine(EngineConfig config) : config_(std::move(config)), list_(config_.skin) {
   require(config_.dt > 0.0, "dt", "> 0 s", config_.dt);
   require(config_.skin >= 0.0, "skin", ">= 0 m", config_.skin);
+  require(config_.max_step >= 0.0, "largest step displacement", ">= 0 m", config_.max_step);
   require(static_cast<int>(config_.sce_drag.size()) == config_.pairs.types(), "number of SCE drag values",
           "equal to the number of cell types", static_cast<double>(config_.sce_drag.size()));
   for (double eta : config_.sce_drag) require(eta > 0.0, "drag", "> 0 N s/m", eta);
@@ -193,9 +194,19 @@ void Engine::step() {
     msg << "non-finite position at step " << step_ << " (t = " << time() << " s): element " << elements.id[culprit]
         << " of cell " << elements.cell[culprit] << " at (" << x.x << ", " << x.y << ", " << x.z << ") m, force ("
         << f.x << ", " << f.y << ", " << f.z << ") N";
-    throw RuntimeError(msg.str());
+    throw GuardError(msg.str());
   }
   ++step_;
+  if (config_.max_step > 0.0 && moved.max_displacement > config_.max_step) {
+    const Slot i = moved.fastest;
+    const double r_eq = config_.pairs.intra(elements.type[i]).r_eq;
+    std::ostringstream msg;
+    msg << "element " << elements.id[i] << " of cell " << elements.cell[i] << " moved " << moved.max_displacement
+        << " m (" << moved.max_displacement / r_eq << " r_eq) in step " << step_ - 1 << " (t = " << time() - config_.dt
+        << " s): more than the largest step allowed, " << config_.max_step
+        << " m (system.max_step_displacement); dt = " << config_.dt << " s is too large for the forces there";
+    throw GuardError(msg.str());
+  }
 }
 
 void Engine::hold_step() {

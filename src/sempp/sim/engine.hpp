@@ -29,6 +29,9 @@ struct EngineConfig {
   double dt = 1e-3;    // s
   double skin = 0.0;   // m, Verlet skin (0.3 r_eq is a good default)
   std::uint64_t seed = 1;
+  // m: a step in which an element moves farther throws GuardError (0: unchecked). In units of r_eq
+  // this is the scenario's system.max_step_displacement.
+  double max_step = 0.0;
 };
 
 class Engine {
@@ -56,6 +59,8 @@ class Engine {
   void rescan_external_forces();
 
   // --- running ---
+  // Throws GuardError when a position would become non-finite or an element moves more than
+  // config().max_step; the state is then that after the step (non-finite moves not applied).
   void step();
   // A step in which nothing moves (no forces, no noise); phi ramps follow the clock.
   void hold_step();

@@ -26,6 +26,7 @@ struct SystemDef {
   NoiseDef noise;
   std::uint64_t seed = 1;
   double skin = 0.3;  // in units of the smallest r_eq
+  double max_step_displacement = 0.5;  // in units of the smallest r_eq; 0: unchecked
 };
 
 struct CellTypeDef {

@@ -52,6 +52,9 @@ Schema build() {
   b.key("system.seed", ValueKind::Integer, "", "seed of every random stream").default_value = std::int64_t{1};
   b.s.keys.back().min = 0;
   b.number("system.skin", "r_eq", 0.3, 0, 2, "Verlet skin, in units of the smallest r_eq", true);
+  b.number("system.max_step_displacement", "r_eq", 0.5, 0, kInf,
+           "guard: an element moving farther in one step stops the run, with a final frame (in units of the "
+           "smallest r_eq; 0: no check)");
 
   b.table(K::Named, "cell_types", "One table per cell type, [cell_types.NAME]. Eq. 6 derives r_eq, eta, kappa, u0.");
   b.number("cell_types.*.radius", "m", 10e-6, 0, kInf, "R_cell, radius of the reference cell", true);

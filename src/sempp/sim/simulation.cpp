@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include "sempp/core/bytes.hpp"
 #include "sempp/core/error.hpp"
+#include "sempp/sim/guards.hpp"
 #include "sempp/sim/initial_state.hpp"
 
 namespace sempp {
@@ -86,6 +88,7 @@ EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledPara
   c.noise = noise_of(s.system.noise);
   c.dt = s.stages.empty() ? 1e-3 : s.stages.front().dt;
   c.skin = s.system.skin * min_req;
+  c.max_step = s.system.max_step_displacement * min_req;
   c.seed = s.system.seed;
   return c;
 }
@@ -237,8 +240,17 @@ void Simulation::run(RunObserver& observer) {
       }
       resumed_ = false;
       if (s == n) break;
-      if (st.mechanics) engine_->step();
-      else engine_->hold_step();
+      if (st.mechanics) {
+        try {
+          engine_->step();
+        } catch (const GuardError&) {
+          observer.frame(*this);  // the state the guard stopped in, for inspection
+          ++frames_;
+          throw;
+        }
+      } else {
+        engine_->hold_step();
+      }
       ++stage_step_;
       observer.progress(*this);
     }
@@ -287,10 +299,48 @@ Observation Simulation::observe() const {
   return o;
 }
 
-void Simulation::check_start() {
-  if (finished()) return;
+std::vector<std::string> Simulation::check_start() {
+  std::vector<std::string> warnings;
+  if (finished()) return warnings;
+  std::vector<std::string> names;
+  for (const CellTypeDef& t : scenario_.types) names.push_back(t.name);
+  for (std::size_t k = stage_; k < scenario_.stages.size(); ++k) {
+    const StageDef& st = scenario_.stages[k];
+    if (!st.mechanics) continue;  // held stages move nothing
+    const TimeStepLimits limits = time_step_limits(pair_table(scenario_, scaled_, st.intra_cell_forces, st.inter_cell_forces),
+                                                   engine_->config().sce_drag, scenario_.system.dimension);
+    const StepVerdict verdict = judge_time_step(st.dt, limits);
+    if (verdict == StepVerdict::Ok) continue;
+    const std::string text = time_step_message("stages." + st.name + ".dt", st.dt, limits, names);
+    if (verdict == StepVerdict::Refuse) throw InputError(text);
+    warnings.push_back(text);
+  }
   apply_stage_settings();
   engine_->compute_forces();
+  if (!resumed_) {
+    const ElementStore& s = engine_->elements;
+    double min_req = std::numeric_limits<double>::infinity();
+    for (const auto& p : scaled_) min_req = std::min(min_req, p.r_eq);
+    auto same = coincident_pairs(s, engine_->neighbor_list(), engine_->config().box, 1e-9 * min_req);
+    // Copies inserted at their parent's position just before the loaded state was saved, whose
+    // ramps read_state completed, are legitimate.
+    std::sort(completed_copies_.begin(), completed_copies_.end());
+    std::erase_if(same, [&](const std::pair<Slot, Slot>& p) {
+      return std::binary_search(completed_copies_.begin(), completed_copies_.end(), s.id[p.first]) ||
+             std::binary_search(completed_copies_.begin(), completed_copies_.end(), s.id[p.second]);
+    });
+    if (!same.empty()) {
+      const auto [a, b] = same.front();
+      const Vec3 x = s.position[a];
+      std::ostringstream o;
+      o << same.size() << " pair(s) of fully polymerized elements share a position in the initial state, e.g. element "
+        << s.id[a] << " of cell " << s.cell[a] << " and element " << s.id[b] << " of cell " << s.cell[b] << " at ("
+        << format_double(x.x) << ", " << format_double(x.y) << ", " << format_double(x.z)
+        << ") m: their pair force vanishes there and only noise separates them";
+      warnings.push_back(o.str());
+    }
+  }
+  return warnings;
 }
 
 bool Simulation::has_process(const std::string& name) const {
@@ -331,7 +381,10 @@ std::string Simulation::save_state() const {
 void Simulation::load_state(std::string_view bytes) { read_state(bytes, false); }
 
 void Simulation::read_state(std::string_view bytes, bool elements_only) {
+  // Everything is read and checked into locals first: a state that fails leaves this simulation
+  // as it was (never half-loaded).
   ByteReader r(bytes, "simulation state");
+  auto bad = [](const std::string& why) { return RuntimeError("simulation state: " + why); };
   for (char c : kStateMagic)
     if (r.get<char>() != c) throw RuntimeError("not a sempp simulation state");
   if (const auto v = r.get<std::uint32_t>(); v != kStateVersion)
@@ -348,45 +401,72 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
       throw InputError("the saved state's cell types differ from this scenario's");
     type_map.push_back(static_cast<std::uint16_t>(mine));
   }
+  auto mapped = [&](std::uint16_t saved, const std::string& who) {
+    if (saved >= type_map.size()) throw bad(who + " has cell type index " + std::to_string(saved) + ", not a saved type");
+    return type_map[saved];
+  };
   const auto step = r.get<std::uint64_t>(), step_origin = r.get<std::uint64_t>();
   const auto time_origin = r.get<double>(), dt = r.get<double>();
   const auto stage = r.get<std::uint64_t>(), stage_step = r.get<std::uint64_t>(), frames = r.get<std::uint64_t>();
-  ElementStore& s = engine_->elements;
+  ElementStore s;
   const auto next_id = r.get<ElementId>();
   s.for_each_column([&](auto& column) { r.get_vector(column); });
   const std::size_t n = s.slots();
   s.for_each_column([&](const auto& column) {
-    if (column.size() != n) throw RuntimeError("simulation state: inconsistent element columns");
+    if (column.size() != n) throw bad("inconsistent element columns");
   });
   s.restore_counters(next_id);
-  engine_->rescan_external_forces();
-  engine_->cells.rows.resize(r.get<std::uint64_t>());
-  for (Cell& c : engine_->cells.rows) {
-    c.type = type_map.at(r.get<std::uint16_t>());
-    c.alive = r.get<bool>();
+  for (std::size_t i = 0; i < n; ++i) s.type[i] = mapped(s.type[i], "element " + std::to_string(s.id[i]));
+  CellTable cells;
+  const auto ncells = r.get<std::uint64_t>();
+  if (ncells > bytes.size()) throw bad("truncated data");  // each row takes more than a byte
+  cells.rows.resize(ncells);
+  for (std::size_t k = 0; k < cells.rows.size(); ++k) {
+    Cell& c = cells.rows[k];
+    c.type = mapped(r.get<std::uint16_t>(), "cell " + std::to_string(k));
+    const auto alive = r.get<std::uint8_t>();  // a bool's byte: anything but 0 or 1 is not one
+    if (alive > 1) throw bad("cell " + std::to_string(k) + " has an invalid alive flag");
+    c.alive = alive == 1;
     c.elements = r.get<std::uint32_t>();
     c.polarity = r.get<Vec3>();
     c.elongation = r.get<double>();
     c.phase = r.get<std::int8_t>();
     c.signal = r.get<std::array<double, 3>>();
   }
-  for (std::size_t i = 0; i < n; ++i) s.type[i] = type_map.at(s.type[i]);
+  if (const std::string why = invalid_state(s, cells, scenario_.types.size()); !why.empty()) throw bad(why);
   std::vector<CellId> grow;
   r.get_vector(grow);
+  for (CellId c : grow)
+    if (c >= cells.size()) throw bad("growing cell " + std::to_string(c) + " does not exist");
   const auto nproc = r.get<std::uint64_t>();
   std::vector<std::pair<std::string, std::string>> blobs;
   for (std::uint64_t k = 0; k < nproc; ++k) {
     std::string name = r.get_string();
     blobs.emplace_back(std::move(name), r.get_string());
   }
-  if (!r.done()) throw RuntimeError("simulation state: trailing data");
+  if (!r.done()) throw bad("trailing data");
+  if (!elements_only) {
+    if (stage >= scenario_.stages.size() || stage_step > stage_steps(stage))
+      throw bad("stage " + std::to_string(stage) + ", step " + std::to_string(stage_step) + " is not in this scenario's protocol");
+    if (!(dt > 0.0) || !std::isfinite(dt) || !std::isfinite(time_origin) || step < step_origin)
+      throw bad("invalid clock");
+    for (const auto& [name, blob] : blobs)
+      if (std::find(process_names_.begin(), process_names_.end(), name) == process_names_.end())
+        throw InputError("the saved state holds process \"" + name + "\", which this scenario does not run");
+  }
+  // Commit.
+  engine_->elements = std::move(s);
+  engine_->cells = std::move(cells);
+  engine_->rescan_external_forces();
   engine_->request_rebuild();
+  ElementStore& store = engine_->elements;
   if (elements_only) {  // a fresh run from these elements: clock, stages and processes start anew
     for (Slot i = 0; i < n; ++i) {  // ramps refer to the old clock: complete them
-      if (s.phi_state[i] == PhiState::Steady) continue;
-      const bool removal = s.phi_state[i] == PhiState::Depolymerizing && s.ramp_to[i] == 0.0;
-      s.phi[i] = s.ramp_to[i];
-      s.phi_state[i] = PhiState::Steady;
+      if (store.phi_state[i] == PhiState::Steady) continue;
+      if (store.phi_state[i] == PhiState::Polymerizing) completed_copies_.push_back(store.id[i]);
+      const bool removal = store.phi_state[i] == PhiState::Depolymerizing && store.ramp_to[i] == 0.0;
+      store.phi[i] = store.ramp_to[i];
+      store.phi_state[i] = PhiState::Steady;
       if (removal) engine_->remove_now(i);
     }
     return;
@@ -394,8 +474,6 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
   grow_cells_ = grow;
   for (const auto& [name, blob] : blobs) {
     const auto it = std::find(process_names_.begin(), process_names_.end(), name);
-    if (it == process_names_.end())
-      throw InputError("the saved state holds process \"" + name + "\", which this scenario does not run");
     processes_[static_cast<std::size_t>(it - process_names_.begin())]->load(blob);
   }
   stage_ = stage, stage_step_ = stage_step, frames_ = frames;

@@ -82,8 +82,10 @@ class Simulation {
   Observation observe() const;
 
   // Checks what would fail at the first step (box too small for the cutoff, elements behind a wall
-  // of the current stage) so that it is reported as bad input before a run starts.
-  void check_start();
+  // of the current stage, a time step far above the stability limit: InputError) so that it is
+  // reported as bad input before a run starts. Returns warnings (a time step above the stability
+  // estimate; fully polymerized elements at the same position in a state not resumed).
+  std::vector<std::string> check_start();
 
   // Complete state (engine, clock, stage position, processes) as bytes; load_state restores it.
   std::string save_state() const;
@@ -107,6 +109,7 @@ class Simulation {
   std::uint64_t stage_step_ = 0;
   std::uint64_t frames_ = 0;
   bool resumed_ = false;
+  std::vector<ElementId> completed_copies_;  // initial state: copies whose insertion ramp read_state completed
 };
 
 // Engine parameters a scenario implies (for `sempp check` and tests).
