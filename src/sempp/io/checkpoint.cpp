@@ -52,11 +52,15 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& path) {
     throw bad("format version " + std::to_string(v) + ", this sempp reads version " + std::to_string(kCheckpointVersion));
   Checkpoint c;
   const nlohmann::json meta = nlohmann::json::parse(r.get_string(), nullptr, false);
-  if (meta.is_discarded() || !meta.contains("scenario")) throw bad("unreadable metadata");
-  c.meta.scenario_json = meta["scenario"].get<std::string>();
-  c.meta.observables_bytes = meta["observables_bytes"].get<std::uint64_t>();
-  c.meta.cells_bytes = meta["cells_bytes"].get<std::uint64_t>();
-  for (const auto& f : meta["frames"]) c.meta.frames.emplace_back(f["time"].get<double>(), f["file"].get<std::string>());
+  if (meta.is_discarded() || !meta.is_object()) throw bad("unreadable metadata");
+  try {  // missing keys and wrong types are json exceptions: report them as a bad checkpoint
+    c.meta.scenario_json = meta.at("scenario").get<std::string>();
+    c.meta.observables_bytes = meta.at("observables_bytes").get<std::uint64_t>();
+    c.meta.cells_bytes = meta.at("cells_bytes").get<std::uint64_t>();
+    for (const auto& f : meta.at("frames")) c.meta.frames.emplace_back(f.at("time").get<double>(), f.at("file").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(std::string("unreadable metadata (") + e.what() + ")");
+  }
   c.state = r.get_string();
   if (!r.done()) throw bad("trailing data");
   return c;
