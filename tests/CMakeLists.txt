@@ -62,3 +62,6 @@ sempp_test(test_juxtacrine unit/test_juxtacrine.cpp)
 target_link_libraries(test_juxtacrine PRIVATE sempp_io Eigen3::Eigen)
 target_compile_definitions(test_juxtacrine PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # Eigen's AVX-512 code
+# Numerical guards: time-step limits, step displacement, coincident elements, saved states.
+sempp_test(test_guards unit/test_guards.cpp)
+target_link_libraries(test_guards PRIVATE sempp_io)

@@ -446,7 +446,8 @@ void Simulation::read_state(std::string_view bytes, bool elements_only) {
   }
   if (!r.done()) throw bad("trailing data");
   if (!elements_only) {
-    if (stage >= scenario_.stages.size() || stage_step > stage_steps(stage))
+    const bool finished_state = stage == scenario_.stages.size() && stage_step == 0;  // saved after the run
+    if (!finished_state && (stage >= scenario_.stages.size() || stage_step > stage_steps(stage)))
       throw bad("stage " + std::to_string(stage) + ", step " + std::to_string(stage_step) + " is not in this scenario's protocol");
     if (!(dt > 0.0) || !std::isfinite(dt) || !std::isfinite(time_origin) || step < step_origin)
       throw bad("invalid clock");
