@@ -11,6 +11,15 @@ if(SEMPP_SANITIZE)
   target_link_options(sempp_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(SEMPP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEMPP_FUZZ needs clang (the `fuzz` preset uses clang++-14)")
+  endif()
+  target_compile_options(sempp_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(sempp_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})

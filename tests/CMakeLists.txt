@@ -68,3 +68,16 @@ target_link_libraries(test_guards PRIVATE sempp_io)
 add_test(NAME cli_guards COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_guards.py
                                  $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_guards PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+# The fuzz targets' inputs replayed without libFuzzer: the corpus and the findings turned into
+# regression inputs (tests/fuzz/regressions/), in every build (the asan preset included).
+foreach(target scenario checkpoint)
+  add_executable(fuzz_replay_${target} fuzz/fuzz_${target}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${target} PRIVATE sempp sempp_io)
+  add_test(NAME fuzz_replay_${target}
+           COMMAND fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${target})
+  set_tests_properties(fuzz_replay_${target} PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+endforeach()
+target_link_libraries(fuzz_replay_checkpoint PRIVATE ZLIB::ZLIB)
+target_compile_definitions(fuzz_replay_checkpoint PRIVATE
+                           SEMPP_FUZZ_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/checkpoint_scenario.toml")
