@@ -3,12 +3,14 @@
 // against all-pairs forces.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 
 #include "../support/random_system.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/neighbors/all_pairs.hpp"
+#include "sempp/neighbors/cell_grid.hpp"
 
 using namespace sempp;
 
@@ -118,5 +120,23 @@ TEST(NeighborListsSmallBox, PeriodicBoxMustHoldTwoRanges) {
     FAIL() << "expected an error for a periodic box smaller than twice the range";
   } catch (const InputError& err) {
     EXPECT_NE(std::string(err.what()).find("periodic box length along axis x"), std::string::npos) << err.what();
+  }
+}
+
+TEST(CellGridFarApart, ElementsAnyDistanceApartGetABoundedGridAndValidBins) {
+  // Fuzz finding (tests/fuzz/regressions/checkpoint/cell_grid_int_overflow.ckpt): a loaded state
+  // with an element 6e252 m away overflowed the bin count's conversion to int.
+  for (double far : {6.4e252, 1e308}) {
+    Box box;
+    box.dim = 3;
+    const std::vector<Vec3> pos = {{-far, 0, 0}, {0, 0, 0}, {1e-6, 0, 0}, {far, -far, far}};
+    neighbors::CellGrid grid;
+    grid.build(pos, box, 1e-6, [](Slot) { return true; });
+    EXPECT_EQ(grid.members().size(), pos.size());
+    for (int a = 0; a < 3; ++a) EXPECT_TRUE(std::isfinite(grid.bin_width(a))) << far;
+    std::set<Slot> near_origin;
+    grid.for_each_near(pos[1], 1, [&](Slot s) { near_origin.insert(s); });
+    EXPECT_TRUE(near_origin.count(1) && near_origin.count(2)) << far;  // the close pair stays findable
+    EXPECT_GE(grid.bin_of(pos[3]), 0);
   }
 }

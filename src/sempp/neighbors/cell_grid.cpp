@@ -6,6 +6,12 @@
 
 namespace sempp::neighbors {
 
+namespace {
+// floor(cells) as an int, at most cap + 1 (enough to tell "too many"): no overflow for far-apart
+// elements or a huge box.
+int capped_floor(double cells, double cap) { return cells < cap ? static_cast<int>(std::floor(cells)) : static_cast<int>(cap) + 1; }
+}  // namespace
+
 void CellGrid::setup(const std::vector<Vec3>& pos, const std::vector<Slot>& slots, const Box& box, double min_bin) {
   box_ = box;
   n_ = {1, 1, 1};
@@ -14,35 +20,42 @@ void CellGrid::setup(const std::vector<Vec3>& pos, const std::vector<Slot>& slot
   // Keep the bin count proportional to the members: an element far away must not allocate a
   // huge empty grid along an open axis.
   const double max_bins = 8.0 * static_cast<double>(slots.size()) + 64.0;
-  double bin = min_bin;
-  for (int attempt = 0; attempt < 64; ++attempt) {
+  Vec3 lo{}, half_span{};  // open axes: the members' extent (halved: finite for any finite positions)
+  for (int a = 0; a < box.dim; ++a) {
+    if (box.periodic(a) || slots.empty()) continue;
+    double l = std::numeric_limits<double>::infinity(), h = -l;
+    for (Slot s : slots) l = std::min(l, pos[s][a]), h = std::max(h, pos[s][a]);
+    lo[a] = l, half_span[a] = 0.5 * h - 0.5 * l;
+    if (!std::isfinite(half_span[a])) half_span[a] = 0.0;  // non-finite positions (never stored): one bin
+  }
+  for (double bin = min_bin;; bin *= 1.5) {
     double total = 1.0;
     for (int a = 0; a < box.dim; ++a) {
       if (box.periodic(a)) {
         const double L = box.length(a);
-        n_[a] = std::max(1, static_cast<int>(std::floor(L / bin)));
+        n_[a] = std::max(1, capped_floor(L / bin, max_bins));
         width_[a] = L / n_[a];
         origin_[a] = box.lo[a];
       } else {
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (Slot s : slots) lo = std::min(lo, pos[s][a]), hi = std::max(hi, pos[s][a]);
-        if (slots.empty()) lo = hi = 0.0;
-        n_[a] = static_cast<int>(std::floor((hi - lo) / bin)) + 1;
+        n_[a] = capped_floor(half_span[a] / (0.5 * bin), max_bins) + 1;
         width_[a] = bin;
-        origin_[a] = lo;
+        origin_[a] = lo[a];
       }
       total *= n_[a];
     }
     if (total <= max_bins) break;
-    bin *= 1.5;
   }
 }
 
 int CellGrid::axis_bin(const Vec3& p, int a) const {
-  const double u = (p[a] - origin_[a]) / width_[a];
-  int b = static_cast<int>(std::floor(u));
-  if (box_.periodic(a)) return ((b % n_[a]) + n_[a]) % n_[a];
-  return std::clamp(b, 0, n_[a] - 1);
+  const double u = std::floor((p[a] - origin_[a]) / width_[a]);
+  // Clamped before the conversion to int (written so that NaN clamps too): wrapped positions are
+  // within one bin of the periodic range anyway.
+  if (box_.periodic(a)) {
+    const int b = u > -1.0 ? static_cast<int>(std::min(u, static_cast<double>(n_[a]))) : -1;
+    return ((b % n_[a]) + n_[a]) % n_[a];
+  }
+  return u > 0.0 ? static_cast<int>(std::min(u, static_cast<double>(n_[a] - 1))) : 0;
 }
 
 int CellGrid::bin_of(const Vec3& p) const {
