@@ -65,6 +65,7 @@ set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS 
 # Numerical guards: time-step limits, step displacement, coincident elements, saved states.
 sempp_test(test_guards unit/test_guards.cpp)
 target_link_libraries(test_guards PRIVATE sempp_io)
+target_compile_definitions(test_guards PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_guards COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_guards.py
                                  $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_guards PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

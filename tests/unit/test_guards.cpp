@@ -228,3 +228,53 @@ TEST(StateGuard, EveryTruncationIsRejectedAndLeavesTheSimulationUntouched) {
   EXPECT_EQ(target->save_state(), before);
   EXPECT_NO_THROW(target->load_state(state));
 }
+
+TEST(StepGuard, CopiesSeparatingFromTheirParentsAreExplainedEvenWhenTheirRampIsShorterThanAStep) {
+  // cell_anatomy_3d with its grow stage compressed to 20 steps (as the shortened runs of
+  // test_run.py do): T_p = T/N = 2e-5 s < dt, so each copy is at full phi one step after its
+  // insertion and the pair flies apart by more than 0.5 r_eq in a step.
+  const std::vector<std::string> shortened = {"stages.0.duration=0.02", "stages.1.duration=0.02",
+                                              "stages.2.duration=0.02", "stages.3.duration=0.02"};
+  auto sim = std::make_unique<Simulation>(
+      io::load_scenario(std::string(SEMPP_SOURCE_DIR) + "/scenarios/cell_anatomy_3d.toml", shortened).scenario);
+  sim->check_start();
+  struct Largest : RunObserver {
+    double step = 0.0;
+    void progress(const Simulation& s) override { step = std::max(step, s.engine().last_max_displacement()); }
+  } largest;
+  EXPECT_NO_THROW(sim->run(largest));
+  EXPECT_GT(largest.step, sim->engine().config().max_step);  // the guard saw those moves and explained them
+}
+
+TEST(StepGuard, LongestUnexplainedMoveSkipsOnlyElementsOverlappingAFreshCopy) {
+  test_support::CellSpec c;
+  c.dim = 2;
+  Engine e(test_support::cell_config(c));
+  const double r_eq = e.config().pairs.intra(0).r_eq;
+  e.add_cell(0);
+  ElementInit init;
+  init.drag = e.config().sce_drag[0];
+  for (double x : {0.0, 5.0 * r_eq, 5.1 * r_eq}) {
+    init.position = {x, 0, 0};
+    e.add_element(init);
+  }
+  e.compute_forces();
+  const Slot copy = e.insert_copy(0, 1e-5);
+  e.compute_forces();
+  const std::vector<Vec3> before = e.elements.position;
+  for (Slot i = 0; i < e.elements.slots(); ++i) e.elements.position[i].y += (i == 2 ? 0.9 : 0.7) * r_eq;
+  const double t = e.time(), dt = e.dt();
+  // Slots 0 and the copy overlap a fresh copy: explained. Slots 1 and 2 overlap each other (0.1 r_eq),
+  // but neither is a copy: the longer move (slot 2) is reported.
+  Move m = longest_unexplained_move(e.elements, before, e.neighbor_list(), e.config().box, 0.5 * r_eq, 0.5 * r_eq, t, dt);
+  EXPECT_EQ(m.slot, 2u);
+  EXPECT_NEAR(m.distance, 0.9 * r_eq, 1e-12 * r_eq);
+  e.elements.position[2].y = before[2].y;
+  m = longest_unexplained_move(e.elements, before, e.neighbor_list(), e.config().box, 0.5 * r_eq, 0.5 * r_eq, t, dt);
+  EXPECT_EQ(m.slot, 1u);
+  // Long after the insertion the copy is an ordinary element again.
+  const double later = t + 1e-5 + (kInsertionSettleSteps + 1) * dt;
+  m = longest_unexplained_move(e.elements, before, e.neighbor_list(), e.config().box, 0.5 * r_eq, 0.5 * r_eq, later, dt);
+  EXPECT_EQ(m.slot, 0u);
+  EXPECT_NE(copy, 0u);
+}

@@ -6,24 +6,13 @@
 
 namespace sempp {
 
-namespace {
-// The largest squared displacement and its slot; ties go to the lowest slot, so the reduction
-// gives the same answer for any number of threads.
-struct Fastest {
-  double d2 = 0.0;
-  Slot slot = kNoSlot;
-};
-Fastest faster(const Fastest& a, const Fastest& b) { return b.d2 > a.d2 || (b.d2 == a.d2 && b.slot < a.slot) ? b : a; }
-#pragma omp declare reduction(fastest : Fastest : omp_out = faster(omp_out, omp_in)) initializer(omp_priv = Fastest{})
-}  // namespace
-
 StepResult brownian_step(ElementStore& s, const std::vector<Vec3>& force, const Box& box, const Noise& noise,
                          const std::vector<double>& sce_drag, const StepInfo& info) {
   const std::size_t n = s.slots();
   const int dim = box.dim;
   Slot bad = kNoSlot;
-  Fastest fast;
-#pragma omp parallel for schedule(static) reduction(min : bad) reduction(fastest : fast)
+  double max2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(min : bad) reduction(max : max2)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
     if ((s.flags[i] & (flag::kDead | flag::kFrozen)) != 0) continue;
@@ -39,12 +28,12 @@ StepResult brownian_step(ElementStore& s, const std::vector<Vec3>& force, const 
     const Vec3 next = s.position[i] + dx;
     if (is_finite(next)) {
       s.position[i] = next;
-      fast = faster(fast, {norm2(dx), i});
+      max2 = std::max(max2, norm2(dx));
     } else {
       bad = std::min(bad, i);  // keeps its last position for the report
     }
   }
-  return {bad, std::sqrt(fast.d2), fast.slot};
+  return {bad, std::sqrt(max2)};
 }
 
 }  // namespace sempp

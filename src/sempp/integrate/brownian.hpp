@@ -30,7 +30,6 @@ struct StepInfo {
 struct StepResult {
   Slot bad = kNoSlot;         // first slot whose new position would not be finite (it keeps its old one)
   double max_displacement = 0;  // largest |y(t + dt) - y(t)| of any element (m)
-  Slot fastest = kNoSlot;       // the slot that moved max_displacement (the lowest on a tie)
 };
 
 // Advances the positions of all live, non-frozen elements. sce_drag[type] is eta of an SCE of

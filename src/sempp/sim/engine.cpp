@@ -1,10 +1,12 @@
 #include "sempp/sim/engine.hpp"
 
+#include <limits>
 #include <sstream>
 #include <utility>
 
 #include "sempp/core/error.hpp"
 #include "sempp/neighbors/cell_grid.hpp"
+#include "sempp/sim/guards.hpp"
 
 namespace sempp {
 
@@ -176,6 +178,8 @@ void Engine::step() {
   elements.advance_ramps(time(), killed_);
   for (Slot s : killed_) --cells[elements.cell[s]].elements;
   compute_forces();
+  const bool judge_moves = config_.max_step > 0.0;
+  if (judge_moves) before_ = elements.position;  // the step-displacement guard compares with these
   const StepResult moved = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,
                                          {config_.seed, step_, config_.dt});
   last_max_displacement_ = moved.max_displacement;
@@ -197,16 +201,26 @@ void Engine::step() {
     throw GuardError(msg.str());
   }
   ++step_;
-  if (config_.max_step > 0.0 && moved.max_displacement > config_.max_step) {
-    const Slot i = moved.fastest;
+  if (judge_moves && moved.max_displacement > config_.max_step) {
+    const Move m = longest_unexplained_move(elements, before_, list_, config_.box, config_.max_step,
+                                            0.5 * smallest_r_eq(), time() - config_.dt,
+                                            config_.dt);
+    if (m.slot == kNoSlot) return;  // copies separating from their parents
+    const Slot i = m.slot;
     const double r_eq = config_.pairs.intra(elements.type[i]).r_eq;
     std::ostringstream msg;
-    msg << "element " << elements.id[i] << " of cell " << elements.cell[i] << " moved " << moved.max_displacement
-        << " m (" << moved.max_displacement / r_eq << " r_eq) in step " << step_ - 1 << " (t = " << time() - config_.dt
+    msg << "element " << elements.id[i] << " of cell " << elements.cell[i] << " moved " << m.distance
+        << " m (" << m.distance / r_eq << " r_eq) in step " << step_ - 1 << " (t = " << time() - config_.dt
         << " s): more than the largest step allowed, " << config_.max_step
         << " m (system.max_step_displacement); dt = " << config_.dt << " s is too large for the forces there";
     throw GuardError(msg.str());
   }
+}
+
+double Engine::smallest_r_eq() const {
+  double r = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < config_.pairs.types(); ++t) r = std::min(r, config_.pairs.intra(t).r_eq);
+  return r;
 }
 
 void Engine::hold_step() {

@@ -60,7 +60,8 @@ class Engine {
 
   // --- running ---
   // Throws GuardError when a position would become non-finite or an element moves more than
-  // config().max_step; the state is then that after the step (non-finite moves not applied).
+  // config().max_step, unless a fresh insertion explains the move (sim/guards.hpp); the state is
+  // then that after the step (non-finite moves not applied).
   void step();
   // A step in which nothing moves (no forces, no noise); phi ramps follow the clock.
   void hold_step();
@@ -106,6 +107,7 @@ class Engine {
   void refresh_lists();
   void full_rebuild();
   void check_box() const;
+  double smallest_r_eq() const;
 
   EngineConfig config_;
   neighbors::VerletList list_;
@@ -116,6 +118,7 @@ class Engine {
   double time_origin_ = 0.0;
   bool rebuild_requested_ = true;
   double last_max_displacement_ = 0.0;
+  std::vector<Vec3> before_;  // positions before the step (step-displacement guard)
   bool has_external_force_ = false;  // once any was set (then every force evaluation adds the column)
 };
 

@@ -50,6 +50,30 @@ std::vector<std::pair<Slot, Slot>> coincident_pairs(const ElementStore& s, const
   return out;
 }
 
+Move longest_unexplained_move(const ElementStore& s, const std::vector<Vec3>& before, const neighbors::VerletList& list,
+                              const Box& box, double limit, double overlap, double t, double dt) {
+  auto fresh_copy = [&](Slot j) {
+    return s.alive(j) && s.ramp_from[j] == 0.0 && s.ramp_to[j] > 0.0 &&
+           t - s.ramp_start[j] < s.ramp_duration[j] + kInsertionSettleSteps * dt;
+  };
+  auto explained = [&](Slot i) {
+    const Slot* row = list.row(i);
+    for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+      const Slot j = row[k];
+      if ((fresh_copy(i) || fresh_copy(j)) && norm2(box.minimum_image(before[i] - before[j])) < overlap * overlap)
+        return true;
+    }
+    return false;
+  };
+  Move out;
+  for (Slot i = 0; i < s.slots(); ++i) {
+    if (!s.alive(i)) continue;
+    const double d = norm(box.minimum_image(s.position[i] - before[i]));
+    if (d > limit && d > out.distance && !explained(i)) out = {i, d};
+  }
+  return out;
+}
+
 std::string invalid_state(const ElementStore& s, const CellTable& cells, std::size_t types) {
   auto finite = [](double v) { return std::isfinite(v); };
   for (std::size_t i = 0; i < s.slots(); ++i) {

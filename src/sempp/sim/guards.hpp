@@ -38,6 +38,25 @@ std::string time_step_message(const std::string& where, double dt, const TimeSte
 std::vector<std::pair<Slot, Slot>> coincident_pairs(const ElementStore& s, const neighbors::VerletList& list,
                                                     const Box& box, double tolerance);
 
+// A copy inserted at its parent's position separates from it by the pair forces; when its phi
+// ramp is shorter than a step (e.g. growth compressed into a short stage) that separation can
+// take a few steps of more than the largest step allowed. An element's move is explained by an
+// insertion when, before the step, it was closer than `overlap` (m) to an element whose last phi
+// ramp went up from 0 and started less than its ramp duration + kInsertionSettleSteps steps ago
+// (either may be the copy). Measured: such a pair is r_eq/2 apart about 5 steps after insertion.
+inline constexpr double kInsertionSettleSteps = 20;
+
+struct Move {
+  Slot slot = kNoSlot;  // kNoSlot: no unexplained move longer than the limit
+  double distance = 0.0;  // m
+};
+
+// The longest move of this step (positions `before` -> s.position, same slots) longer than
+// `limit` that no insertion explains; ties go to the lowest slot. `list`: the step's lists; t:
+// the time at the start of the step.
+Move longest_unexplained_move(const ElementStore& s, const std::vector<Vec3>& before, const neighbors::VerletList& list,
+                              const Box& box, double limit, double overlap, double t, double dt);
+
 // Why a loaded store and cell table cannot be run ("" when they can): every position and numeric
 // column finite, cells and types that exist, valid kinds and phi states, ids below next_id.
 std::string invalid_state(const ElementStore& s, const CellTable& cells, std::size_t types);
