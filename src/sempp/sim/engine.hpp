@@ -29,6 +29,9 @@ struct EngineConfig {
   double dt = 1e-3;    // s
   double skin = 0.0;   // m, Verlet skin (0.3 r_eq is a good default)
   std::uint64_t seed = 1;
+  // m: a step in which an element moves farther throws GuardError (0: unchecked). In units of r_eq
+  // this is the scenario's system.max_step_displacement.
+  double max_step = 0.0;
 };
 
 class Engine {
@@ -58,6 +61,9 @@ class Engine {
   void clear_external_forces();
 
   // --- running ---
+  // Throws GuardError when a position would become non-finite or an element moves more than
+  // config().max_step, unless a fresh insertion explains the move (sim/guards.hpp); the state is
+  // then that after the step (non-finite moves not applied).
   void step();
   // A step in which nothing moves (no forces, no noise); phi ramps follow the clock.
   void hold_step();
@@ -103,6 +109,7 @@ class Engine {
   void refresh_lists();
   void full_rebuild();
   void check_box() const;
+  double smallest_r_eq() const;
 
   EngineConfig config_;
   neighbors::VerletList list_;
@@ -113,6 +120,7 @@ class Engine {
   double time_origin_ = 0.0;
   bool rebuild_requested_ = true;
   double last_max_displacement_ = 0.0;
+  std::vector<Vec3> before_;  // positions before the step (step-displacement guard)
   bool has_external_force_ = false;  // once any was set (then every force evaluation adds the column)
 };
 
