@@ -498,10 +498,13 @@ class EveryScenario(Base):
                 doc = tomllib.load(fh)
             args = []
             for i, st in enumerate(doc.get("stages", [])):
-                # 20 steps a stage; a growth stage gets 2000, enough to grow a cell that later
-                # stages can act on (the creep test tags its top and bottom layers).
-                steps = 2000 if "growth" in st.get("processes", []) else 20
-                args += ["--set", f"stages.{i}.duration={steps * seconds(st['dt'])}"]
+                # 20 steps a stage; a growth stage gets 2000 and grows 100 elements (one insertion
+                # every 20 steps, as gentle as a real run), a cell that later stages can act on
+                # (the creep test tags its top and bottom layers).
+                growth = "growth" in st.get("processes", [])
+                args += ["--set", f"stages.{i}.duration={(2000 if growth else 20) * seconds(st['dt'])}"]
+                if growth:
+                    args += ["--set", "processes.growth.target=100"]
             with self.subTest(scenario=name):
                 sempp("check", os.path.join(folder, name), *args)
                 sempp("run", os.path.join(folder, name), "--out", self.out(name), *args)
