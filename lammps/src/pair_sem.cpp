@@ -5,12 +5,10 @@
 #include <exception>
 
 #include "atom.h"
-#include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
 #include "neigh_list.h"
-#include "neighbor.h"
 #include "sempp/forces/pair_resolve.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/neighbors/verlet_list.hpp"

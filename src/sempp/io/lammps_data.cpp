@@ -4,8 +4,6 @@
 #include <limits>
 #include <sstream>
 
-#include "sempp/core/error.hpp"
-
 namespace sempp::io {
 
 std::string lammps_data(const Engine& e, const std::string& title, double pad) {

@@ -19,20 +19,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string text_of(const ProcessConfig& c, const std::string& key, std::string fallback) {
-  const auto it = c.find(key);
-  if (it == c.end()) return fallback;
-  const auto* s = std::get_if<std::string>(&it->second);
-  return s ? *s : fallback;
-}
-
-std::vector<std::string> texts_of(const ProcessConfig& c, const std::string& key, std::vector<std::string> fallback) {
-  const auto it = c.find(key);
-  if (it == c.end()) return fallback;
-  const auto* s = std::get_if<std::vector<std::string>>(&it->second);
-  return s ? *s : fallback;
-}
-
 rheology::LoadRule rule_of(const std::string& name) {
   if (name == "printed") return rheology::LoadRule::Printed;
   if (name == "force") return rheology::LoadRule::Force;
@@ -46,11 +32,11 @@ bool contains(const std::vector<ElementId>& sorted, ElementId id) {
 class Creep final : public Process {
  public:
   Creep(const ProcessConfig& c, Simulation& sim)
-      : axis_(static_cast<int>(text_of(c, "axis", "z")[0] - 'x')),
-        rule_(rule_of(text_of(c, "rule", "plate"))),
+      : axis_(static_cast<int>(std::get<std::string>(c.at("axis"))[0] - 'x')),
+        rule_(rule_of(std::get<std::string>(c.at("rule")))),
         stress_(config_number(c, "stress", 0.0)),
         force_(config_number(c, "force", 0.0)),
-        loaded_stages_(texts_of(c, "loaded_stages", {"load"})),
+        loaded_stages_(std::get<std::vector<std::string>>(c.at("loaded_stages"))),
         check_interval_(config_number(c, "check_interval", 0.1)),
         min_piece_fraction_(config_number(c, "min_piece", 0.02)),
         flow_ratio_(config_number(c, "flow_ratio", 0.1)) {
@@ -60,7 +46,7 @@ class Creep final : public Process {
     layer_ = config_number(c, "layer", r_eq_);
     link_ = radius_per_type(sim, config_number(c, "link", 1.5), "processes.creep.link").front();
     if (axis_ >= sc.system.dimension)
-      throw InputError("processes.creep.axis: axis " + text_of(c, "axis", "z") + " does not exist in " +
+      throw InputError("processes.creep.axis: axis " + std::get<std::string>(c.at("axis")) + " does not exist in " +
                        std::to_string(sc.system.dimension) + "D");
     if (rule_ == rheology::LoadRule::Force && !config_has(c, "force"))
       throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
