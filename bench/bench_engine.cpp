@@ -82,6 +82,16 @@ void run_growth(benchmark::State& state) {
   state.counters["rebuilds"] = static_cast<double>(e->neighbor_list().builds() - builds);
 }
 
+// One full neighbour-list rebuild (compaction, sort by bin, both lists) of the Cells1000 workload.
+void run_rebuild(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  auto e = sempp::bench::fcc_workload(static_cast<int>(state.range(0)), true);
+  e->run(20);
+  for (auto _ : state) e->rebuild_now();
+  state.counters["elements"] = static_cast<double>(e->elements.live());
+  state.counters["bytes_per_element"] = static_cast<double>(e->neighbor_list().bytes()) / static_cast<double>(e->elements.live());
+}
+
 void BM_OneCell(benchmark::State& state) { run_workload(state, false); }
 void BM_Cells1000(benchmark::State& state) { run_workload(state, true); }
 
@@ -105,6 +115,13 @@ void register_all() {
           ->Args({20, threads, rate})
           ->ArgNames({"L", "threads", "inserts_per_1000_steps"})
           ->Iterations(1000)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+  for (int L : {20, 40})
+    for (int threads : {1, 2})
+      benchmark::RegisterBenchmark("Rebuild", run_rebuild)
+          ->Args({L, threads})
+          ->ArgNames({"L", "threads"})
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
   const char* anatomy[] = {"Anatomy/Forces", "Anatomy/Membrane", "Anatomy/Density", "Anatomy/ShapeFit"};

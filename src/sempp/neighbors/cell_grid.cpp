@@ -64,6 +64,14 @@ int CellGrid::bin_of(const Vec3& p) const {
   return b;
 }
 
+Vec3 CellGrid::bin_center(std::size_t b) const {
+  const std::size_t k = b % n_[2], j = b / n_[2] % n_[1], i = b / n_[2] / n_[1];
+  const std::size_t index[3] = {i, j, k};
+  Vec3 c{};
+  for (int a = 0; a < box_.dim; ++a) c[a] = origin_[a] + (static_cast<double>(index[a]) + 0.5) * width_[a];
+  return c;
+}
+
 void CellGrid::fill(const std::vector<Vec3>& pos, const std::vector<Slot>& slots) {
   const std::size_t nbins = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
   start_.assign(nbins + 1, 0);

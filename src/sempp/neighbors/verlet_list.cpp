@@ -31,45 +31,102 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
   double cap_max = 1.0;
   for (std::size_t i = 0; i < n; ++i)
     if (is_sce(s, static_cast<Slot>(i))) cap_max = std::max(cap_max, cap_[i]);
-  const double bin = pt.max_reach() * cap_max * cap_max + skin_;
+  // Bins of half the largest list radius R; the candidates of a bin's members are the members of
+  // the 5^3 bins around it, gathered once per bin with their periodic images.
+  const double radius = pt.max_reach() * cap_max * cap_max + skin_;
+  std::vector<Vec3> wrapped(n);
+  for (std::size_t i = 0; i < n; ++i) wrapped[i] = box.wrap(build_position_[i]);
   CellGrid grid;
-  grid.build(build_position_, box, bin, [&](Slot i) { return is_sce(s, i); });
+  grid.build(wrapped, box, 0.5 * radius, [&](Slot i) { return is_sce(s, i); });
+  const std::vector<Slot>& members = grid.members();
 
+  // One pass with the stride of the last build; rows that fit are repacked to the stride this
+  // build wants, a function of this build alone (so a run resumed from a checkpoint overflows its
+  // rows at the same steps). Rows that overflowed are built again with that stride.
   count_.assign(n, 0);
   if (stride_ == 0) stride_ = 64;
   for (;;) {
     entries_.assign(n * stride_, 0);
     law_.assign(n * stride_, 0);
     std::uint32_t needed = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : needed)
-    for (std::size_t ii = 0; ii < n; ++ii) {
-      const Slot i = static_cast<Slot>(ii);
-      if (!is_sce(s, i)) continue;
-      const Vec3 xi = build_position_[i];
-      const int ti = s.type[i];
-      Slot* out = entries_.data() + ii * stride_;
-      std::uint8_t* out_law = law_.data() + ii * stride_;
-      std::uint32_t c = 0;
-      grid.for_each_near(xi, 1, [&](Slot j) {
-        if (j == i) return;
-        const double rl = pt.reach(ti, s.type[j]) * cap_[i] * cap_[j] + skin_;
-        if (norm2(box.minimum_image(xi - build_position_[j])) < rl * rl) {
-          if (c < stride_) {
-            out[c] = j;
-            out_law[c] = static_cast<std::uint8_t>(pt.law_index(s.cell[i] == s.cell[j], ti, s.type[j]));
+#pragma omp parallel reduction(max : needed)
+    {
+      std::vector<double> cx, cy, cz, r2;  // candidates of one bin, at their images
+      std::vector<Slot> cj;
+      std::vector<std::uint32_t> near;
+      bool distinct_images = true;
+#pragma omp for schedule(dynamic, 16)
+      for (std::size_t b = 0; b < grid.bins(); ++b) {
+        if (grid.first(b) == grid.first(b + 1)) continue;
+        cx.clear(), cy.clear(), cz.clear(), cj.clear();
+        grid.for_each_near_bin(grid.bin_center(b), 2, [&](std::uint32_t begin, std::uint32_t end, const Vec3* image) {
+          distinct_images = image != nullptr;
+          const Vec3 shift = image ? *image : Vec3{};
+          for (std::uint32_t m = begin; m < end; ++m) {
+            const Vec3& x = wrapped[members[m]];
+            cx.push_back(x.x + shift.x), cy.push_back(x.y + shift.y), cz.push_back(x.z + shift.z);
+            cj.push_back(members[m]);
           }
-          ++c;
+        });
+        const std::size_t nc = cj.size();
+        r2.resize(nc);
+        near.resize(nc);
+        for (std::uint32_t mi = grid.first(b); mi < grid.first(b + 1); ++mi) {
+          const Slot i = members[mi];
+          const Vec3 xi = wrapped[i];
+          if (distinct_images) {
+            for (std::size_t k = 0; k < nc; ++k) {  // vectorised
+              const double dx = xi.x - cx[k], dy = xi.y - cy[k], dz = xi.z - cz[k];
+              r2[k] = dx * dx + dy * dy + dz * dz;
+            }
+          } else {
+            for (std::size_t k = 0; k < nc; ++k) r2[k] = norm2(box.minimum_image(xi - Vec3{cx[k], cy[k], cz[k]}));
+          }
+          // Within the largest radius i can have, then within each pair's own.
+          const int ti = s.type[i];
+          const double cap_i = cap_[i], r_i = pt.max_reach() * cap_i * cap_max + skin_;
+          std::size_t hits = 0;
+          for (std::size_t k = 0; k < nc; ++k) {
+            near[hits] = static_cast<std::uint32_t>(k);
+            hits += r2[k] < r_i * r_i ? 1 : 0;
+          }
+          Slot* out = entries_.data() + static_cast<std::size_t>(i) * stride_;
+          std::uint8_t* out_law = law_.data() + static_cast<std::size_t>(i) * stride_;
+          std::uint32_t c = 0;
+          for (std::size_t h = 0; h < hits; ++h) {
+            const Slot j = cj[near[h]];
+            const double rl = pt.reach(ti, s.type[j]) * cap_i * cap_[j] + skin_;
+            if (j == i || r2[near[h]] >= rl * rl) continue;
+            if (c < stride_) {
+              out[c] = j;
+              out_law[c] = static_cast<std::uint8_t>(pt.law_index(s.cell[i] == s.cell[j], ti, s.type[j]));
+            }
+            ++c;
+          }
+          count_[i] = std::min(c, stride_);
+          needed = std::max(needed, c);
         }
-      });
-      count_[i] = std::min(c, stride_);
-      needed = std::max(needed, c);
+      }
     }
-    // Headroom for insertions between rebuilds. The stride is a function of this build alone (not
-    // of earlier ones), so a run resumed from a checkpoint overflows its rows at the same steps.
+    // Headroom for insertions between rebuilds.
     const std::uint32_t want = (needed + needed / 4 + 8 + 15) / 16 * 16;
+    if (needed <= stride_ && want != stride_) repack(want);
     if (stride_ == want) break;
     stride_ = want;
   }
+}
+
+void VerletList::repack(std::uint32_t stride) {
+  const std::size_t n = count_.size();
+  std::vector<Slot> entries(n * stride, 0);
+  std::vector<std::uint8_t> law(n * stride, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::copy_n(entries_.begin() + i * stride_, count_[i], entries.begin() + i * stride);
+    std::copy_n(law_.begin() + i * stride_, count_[i], law.begin() + i * stride);
+  }
+  entries_ = std::move(entries);
+  law_ = std::move(law);
+  stride_ = stride;
 }
 
 double VerletList::long_radius(const ElementStore& s, const PairTable& pt, Slot a, Slot b) const {

@@ -61,6 +61,7 @@ class VerletList {
 
  private:
   void build_short(const ElementStore& s, const PairTable& pt, const Box& box);
+  void repack(std::uint32_t stride);  // rows that fit, moved to rows of another stride
   double long_radius(const ElementStore& s, const PairTable& pt, Slot n, Slot j) const;
 
   double skin_ = 0.0;
