@@ -32,7 +32,9 @@ add_library(sempp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(sempp SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options mvec PRIVATE Eigen3::Eigen)
+# xsimd is header-only; Debian's CMake target also names xtl, which sempp does not use.
+target_include_directories(sempp SYSTEM PUBLIC $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(sempp PUBLIC OpenMP::OpenMP_CXX sempp_options PRIVATE Eigen3::Eigen)
 target_compile_definitions(sempp PUBLIC SEMPP_VERSION="${PROJECT_VERSION}")
 
 # File formats and output: scenario files, frames, tables, checkpoints.

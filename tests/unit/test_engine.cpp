@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstring>
 #include <map>
 
@@ -10,6 +11,7 @@
 #include "../support/random_system.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/forces/pair_resolve.hpp"
+#include "sempp/forces/simd.hpp"
 
 using namespace sempp;
 
@@ -148,6 +150,32 @@ TEST(Engine, PairForcesObeyNewtonsThirdLaw) {
     EXPECT_GT(magnitude, 0.0);
     EXPECT_LE(norm(total), 1e-13 * magnitude) << dim << "D";
   }
+}
+
+// Units in the last place between a and the exact value b (both finite, normal).
+double ulps(double a, double b) { return std::abs(a - b) / (std::nextafter(std::abs(b), INFINITY) - std::abs(b)); }
+
+TEST(Engine, VectorExpWithinTwoUlpsOfLibm) {
+  // The kernel's argument rho (1 - r^2 / r_eq^2) spans [rho - rho (r_c + skin)^2 max(1, phi)^2 / phi^2, rho]:
+  // tested from deep underflow to 700. Measured: at most 1 ulp (xsimd 8.1, AVX-512).
+  constexpr int W = simd::kLanes;
+  double worst = 0.0;
+  for (int k = 0; k < 200000; k += W) {
+    simd::vd x;
+    for (int l = 0; l < W; ++l) x[l] = -740.0 + 1440.0 * (k + l) / 200000.0 + 1e-7 * l;
+    const simd::vd e = simd::exp(x);
+    for (int l = 0; l < W; ++l) {
+      const double ref = std::exp(x[l]);
+      if (ref < 1e-300) {  // subnormal range: absolute error
+        EXPECT_LE(std::abs(e[l] - ref), 1e-300) << x[l];
+        continue;
+      }
+      worst = std::max(worst, ulps(e[l], ref));
+    }
+  }
+  EXPECT_LE(worst, 2.0);
+  simd::vd special = simd::broadcast(-1e300);  // far below the range: exactly 0
+  EXPECT_EQ(simd::exp(special)[0], 0.0);
 }
 
 TEST(Engine, FastKernelMatchesReferenceKernel) {

@@ -62,18 +62,15 @@ Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletLis
   const std::uint8_t* law_row = list.law_row(i);
   const std::uint32_t m = list.row_size(i);
   vd fx{}, fy{}, fz{};
-  for (std::uint32_t k = 0; k < m; k += W) {
+  for (std::uint32_t k = 0; k < m; k += W) {  // past m: padding with i itself (zero separation)
     vd xj, yj, zj{}, qj;
-    vi law, valid;
+    vi law;
     for (int l = 0; l < W; ++l) {
-      const bool in_row = k + l < m;
-      const Slot j = in_row ? row[k + l] : i;  // padding: i itself, masked out
-      const KernelRecord& p = in.rec[j];
+      const KernelRecord& p = in.rec[row[k + l]];
       xj[l] = p.x, yj[l] = p.y;
       if constexpr (D == 3) zj[l] = p.z;
       qj[l] = p.q;
-      law[l] = in_row ? law_row[k + l] : 0;
-      valid[l] = in_row ? -1 : 0;
+      law[l] = law_row[k + l];
     }
     vd rho, rho_k, pref, alpha, rc2;
     if constexpr (kOneType) {  // law 0: intra, law 1: inter
@@ -103,7 +100,7 @@ Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletLis
     const vd e = simd::exp(rho - rho_k * r2 / (phi * phi));  // phi = 0: inf or nan, masked below
     const vd a = alpha + dep * (8.0 * (1.0 - phi));
     const vd fr = pref * e * (2.0 * e - a);
-    const vi ok = valid & (r2 < rc2 * simd::max(simd::broadcast(1.0), phi * phi)) & (phi > 0.0);
+    const vi ok = (r2 < rc2 * simd::max(simd::broadcast(1.0), phi * phi)) & (phi > 0.0);
     const vd f = simd::select(ok, fr, vd{});
     fx += f * dx, fy += f * dy, fz += f * dz;
   }

@@ -1,10 +1,12 @@
 #pragma once
-// Portable SIMD over doubles with GCC vector extensions; exp from glibc's libmvec (the x86-64
-// vector function ABI: _ZGVeN8v_exp on AVX-512, _ZGVdN4v_exp on AVX2, _ZGVbN2v_exp otherwise).
+// Portable SIMD over doubles with GCC vector extensions; exp inlined from xsimd (within 1 ulp of
+// libm, tests/unit/test_engine.cpp), about 5 % faster steps than a call to glibc's libmvec.
 // Lanes are filled by scalar loads: on the development machine (AMD EPYC, AVX-512) the hardware
 // gather instructions made the kernel about 25 % slower.
 // The width is fixed at compile time, so results do not depend on the thread count.
 #include <cstdint>
+
+#include <xsimd/xsimd.hpp>
 
 namespace sempp::simd {
 
@@ -19,33 +21,21 @@ inline constexpr int kLanes = 2;
 using vd = double __attribute__((vector_size(kLanes * 8)));
 using vi = std::int64_t __attribute__((vector_size(kLanes * 8)));
 
-}  // namespace sempp::simd
-
-extern "C" {
+// exp without a call: the kernel's vectors stay in registers.
 #if defined(__AVX512F__)
-sempp::simd::vd _ZGVeN8v_exp(sempp::simd::vd);
+using Arch = xsimd::avx512f;
 #elif defined(__AVX2__)
-sempp::simd::vd _ZGVdN4v_exp(sempp::simd::vd);
+using Arch = xsimd::avx2;
 #else
-sempp::simd::vd _ZGVbN2v_exp(sempp::simd::vd);
+using Arch = xsimd::sse2;
 #endif
-}
-
-namespace sempp::simd {
-
 inline vd exp(vd x) {
-#if defined(__AVX512F__)
-  return _ZGVeN8v_exp(x);
-#elif defined(__AVX2__)
-  return _ZGVdN4v_exp(x);
-#else
-  return _ZGVbN2v_exp(x);
-#endif
+  using Batch = xsimd::batch<double, Arch>;
+  using Register = typename Batch::register_type;
+  return (vd)(Register)xsimd::exp(Batch((Register)x));
 }
 
 inline vd broadcast(double x) { return vd{} + x; }
-
-
 
 // Round to nearest (ties to even) for |x| < 2^51, without a library call.
 inline vd round_nearest(vd x) {

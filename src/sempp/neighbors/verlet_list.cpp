@@ -46,7 +46,8 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
   count_.assign(n, 0);
   if (stride_ == 0) stride_ = 64;
   for (;;) {
-    entries_.assign(n * stride_, 0);
+    entries_.resize(n * stride_);
+    for (std::size_t i = 0; i < n; ++i) std::fill_n(entries_.begin() + i * stride_, stride_, static_cast<Slot>(i));
     law_.assign(n * stride_, 0);
     std::uint32_t needed = 0;
 #pragma omp parallel reduction(max : needed)
@@ -122,6 +123,7 @@ void VerletList::repack(std::uint32_t stride) {
   std::vector<std::uint8_t> law(n * stride, 0);
   for (std::size_t i = 0; i < n; ++i) {
     std::copy_n(entries_.begin() + i * stride_, count_[i], entries.begin() + i * stride);
+    std::fill(entries.begin() + i * stride + count_[i], entries.begin() + (i + 1) * stride, static_cast<Slot>(i));
     std::copy_n(law_.begin() + i * stride_, count_[i], law.begin() + i * stride);
   }
   entries_ = std::move(entries);
@@ -184,7 +186,7 @@ bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s, const 
   build_position_.push_back(build_position_[parent]);
   cap_.push_back(cap_[parent]);
   count_.push_back(0);
-  entries_.resize(static_cast<std::size_t>(child + 1) * stride_);
+  entries_.resize(static_cast<std::size_t>(child + 1) * stride_, child);  // an empty, padded row
   law_.resize(entries_.size());
   long_dirty_ = true;
   if (s.kind[child] == ElementKind::Nucleus) {

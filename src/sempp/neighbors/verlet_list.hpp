@@ -12,7 +12,8 @@
 // (add_copy), so growth and migration do not force a rebuild; removed (dead) slots stay listed
 // and exert no force until the next rebuild compacts the store. Each short entry also stores the
 // index of its pair's law (intra or inter, by type), fixed at build: an element that changes cell
-// or type needs a rebuild.
+// or type needs a rebuild. Row i is padded to the stride with i itself (law 0), so a kernel can
+// read whole vectors past row_size(i): a pair with itself has zero separation and exerts no force.
 #include <cstdint>
 #include <utility>
 #include <vector>
