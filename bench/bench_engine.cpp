@@ -4,6 +4,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <fstream>
+#include <string>
 #include <utility>
 
 #include "sempp/cell/anatomy.hpp"
@@ -92,6 +94,34 @@ void run_rebuild(benchmark::State& state) {
   state.counters["bytes_per_element"] = static_cast<double>(e->neighbor_list().bytes()) / static_cast<double>(e->elements.live());
 }
 
+// Peak resident memory of this process (bytes), from /proc/self/status.
+double peak_rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // kB
+  return 0.0;
+}
+
+// Cost per element-step against size (Cells1000, one thread) and, in its own process (filter
+// '^Memory'), the peak memory of a 10^7-element system with its lists.
+void run_scaling(benchmark::State& state) {
+  omp_set_num_threads(1);
+  auto e = sempp::bench::fcc_workload(static_cast<int>(state.range(0)), true);
+  e->run(2);
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    e->step();
+    ++steps;
+  }
+  const double n = static_cast<double>(e->elements.live());
+  state.counters["elements"] = n;
+  state.counters["element_steps_per_s"] = benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["ns_per_element_step"] = benchmark::Counter(n * static_cast<double>(steps) * 1e-9,
+                                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["list_bytes_per_element"] = static_cast<double>(e->neighbor_list().bytes()) / n;
+  state.counters["peak_rss_bytes_per_element"] = peak_rss_bytes() / n;
+}
+
 void BM_OneCell(benchmark::State& state) { run_workload(state, false); }
 void BM_Cells1000(benchmark::State& state) { run_workload(state, true); }
 
@@ -124,6 +154,19 @@ void register_all() {
           ->ArgNames({"L", "threads"})
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+  for (int L : {14, 20, 30, 40, 63})  // 10,976 to 1,000,188 elements
+    benchmark::RegisterBenchmark("Scaling", run_scaling)
+        ->Arg(L)
+        ->ArgName("L")
+        ->Iterations(L <= 20 ? 200 : L <= 40 ? 50 : 10)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  benchmark::RegisterBenchmark("Memory", run_scaling)  // 10,061,824 elements
+      ->Arg(136)
+      ->ArgName("L")
+      ->Iterations(2)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   const char* anatomy[] = {"Anatomy/Forces", "Anatomy/Membrane", "Anatomy/Density", "Anatomy/ShapeFit"};
   for (int k = 0; k < 4; ++k)
     for (int threads : {1, 2})

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -12,6 +14,7 @@
 #include "sempp/core/error.hpp"
 #include "sempp/forces/pair_resolve.hpp"
 #include "sempp/forces/simd.hpp"
+#include "sempp/integrate/rng.hpp"
 
 using namespace sempp;
 
@@ -176,6 +179,32 @@ TEST(Engine, VectorExpWithinTwoUlpsOfLibm) {
   EXPECT_LE(worst, 2.0);
   simd::vd special = simd::broadcast(-1e300);  // far below the range: exactly 0
   EXPECT_EQ(simd::exp(special)[0], 0.0);
+}
+
+TEST(Rng, NormalsAreIndependentStandardNormals) {
+  // Each of the four components passes a Kolmogorov-Smirnov test against Phi at the 1 % level
+  // (D < 1.63 / sqrt(n)); components are uncorrelated (|r| < 4 / sqrt(n)).
+  constexpr std::size_t n = 100000;
+  std::array<std::vector<double>, 4> g;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const auto x = rng::normals({3, rng::Stream::BrownianNoise, 17, k});
+    for (int c = 0; c < 4; ++c) g[c].push_back(x[c]);
+  }
+  for (int c = 0; c < 4; ++c) {
+    std::vector<double> v = g[c];
+    std::sort(v.begin(), v.end());
+    double d = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double phi = 0.5 * std::erfc(-v[k] / std::sqrt(2.0));
+      d = std::max({d, std::abs(phi - static_cast<double>(k) / n), std::abs(phi - static_cast<double>(k + 1) / n)});
+    }
+    EXPECT_LT(d, 1.63 / std::sqrt(static_cast<double>(n))) << "component " << c;
+    for (int c2 = c + 1; c2 < 4; ++c2) {
+      double r = 0.0;
+      for (std::size_t k = 0; k < n; ++k) r += g[c][k] * g[c2][k];
+      EXPECT_LT(std::abs(r / n), 4.0 / std::sqrt(static_cast<double>(n))) << c << " " << c2;
+    }
+  }
 }
 
 TEST(Engine, FastKernelMatchesReferenceKernel) {

@@ -63,15 +63,14 @@ Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletLis
   const std::uint32_t m = list.row_size(i);
   vd fx{}, fy{}, fz{};
   for (std::uint32_t k = 0; k < m; k += W) {  // past m: padding with i itself (zero separation)
-    vd xj, yj, zj{}, qj;
+    vd xj, yj, zj, qj;
     vi law;
+    const double* rec[W];
     for (int l = 0; l < W; ++l) {
-      const KernelRecord& p = in.rec[row[k + l]];
-      xj[l] = p.x, yj[l] = p.y;
-      if constexpr (D == 3) zj[l] = p.z;
-      qj[l] = p.q;
+      rec[l] = &in.rec[row[k + l]].x;
       law[l] = law_row[k + l];
     }
+    simd::load_transposed(rec, xj, yj, zj, qj);
     vd rho, rho_k, pref, alpha, rc2;
     if constexpr (kOneType) {  // law 0: intra, law 1: inter
       const vi intra = law == 0;

@@ -6,7 +6,11 @@
 // The width is fixed at compile time, so results do not depend on the thread count.
 #include <cstdint>
 
+// GCC 12 warns about _mm512_undefined_pd inside its own intrinsics headers (a false positive).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <xsimd/xsimd.hpp>
+#pragma GCC diagnostic pop
 
 namespace sempp::simd {
 
@@ -36,6 +40,41 @@ inline vd exp(vd x) {
 }
 
 inline vd broadcast(double x) { return vd{} + x; }
+
+// Transposed load of kLanes records of four doubles: a[l], b[l], c[l], d[l] = rec[l][0..3]. Four
+// vector loads and shuffles per record pair instead of one scalar load per lane and component.
+inline void load_transposed(const double* const* rec, vd& a, vd& b, vd& c, vd& d) {
+  using v4 = double __attribute__((vector_size(32)));
+  auto load = [&](int l) {
+    v4 r;
+    __builtin_memcpy(&r, rec[l], sizeof r);
+    return r;
+  };
+#if defined(__AVX512F__)
+  const vd a0 = __builtin_shufflevector(load(0), load(4), 0, 1, 2, 3, 4, 5, 6, 7);
+  const vd a1 = __builtin_shufflevector(load(1), load(5), 0, 1, 2, 3, 4, 5, 6, 7);
+  const vd a2 = __builtin_shufflevector(load(2), load(6), 0, 1, 2, 3, 4, 5, 6, 7);
+  const vd a3 = __builtin_shufflevector(load(3), load(7), 0, 1, 2, 3, 4, 5, 6, 7);
+  const vd t0 = __builtin_shufflevector(a0, a1, 0, 8, 2, 10, 4, 12, 6, 14);  // r0.0 r1.0 r0.2 r1.2 | r4.. r5..
+  const vd t1 = __builtin_shufflevector(a0, a1, 1, 9, 3, 11, 5, 13, 7, 15);
+  const vd t2 = __builtin_shufflevector(a2, a3, 0, 8, 2, 10, 4, 12, 6, 14);
+  const vd t3 = __builtin_shufflevector(a2, a3, 1, 9, 3, 11, 5, 13, 7, 15);
+  a = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+  c = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+  b = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+  d = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+#elif defined(__AVX2__)
+  const vd r0 = load(0), r1 = load(1), r2 = load(2), r3 = load(3);
+  const vd t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+  const vd t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+  a = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  c = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  b = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  d = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+#else
+  for (int l = 0; l < kLanes; ++l) a[l] = rec[l][0], b[l] = rec[l][1], c[l] = rec[l][2], d[l] = rec[l][3];
+#endif
+}
 
 // Round to nearest (ties to even) for |x| < 2^51, without a library call.
 inline vd round_nearest(vd x) {

@@ -2,11 +2,12 @@
 // Counter-based random numbers (Random123 Philox4x64-10). A draw is a pure function of
 // (seed, stream, step, id, sub-counter), so results do not depend on the thread count, the order
 // of evaluation or a restart. Every stream used anywhere in sempp is listed here, once.
-#include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
 #include <array>
 #include <cstdint>
+
+#include <xsimd/xsimd.hpp>
 
 namespace sempp::rng {
 
@@ -36,12 +37,18 @@ inline std::array<std::uint64_t, 4> bits(const Key& k, std::uint64_t sub = 0) {
   return {out[0], out[1], out[2], out[3]};
 }
 
-// Four independent standard normal deviates (Box-Muller).
+// Four independent standard normal deviates: two Box-Muller pairs (sin, cos)(pi u) sqrt(-2 ln v),
+// u uniform in (-1, 1), v in (0, 1], evaluated together in one two-lane xsimd batch (the
+// transcendental functions of the Brownian noise were 10 % of a step as four scalar calls).
 inline std::array<double, 4> normals(const Key& k, std::uint64_t sub = 0) {
+  using Pair = xsimd::make_sized_batch_t<double, 2>;
   const auto b = bits(k, sub);
-  const r123::double2 g0 = r123::boxmuller(b[0], b[1]);
-  const r123::double2 g1 = r123::boxmuller(b[2], b[3]);
-  return {g0.x, g0.y, g1.x, g1.y};
+  const double u[2] = {r123::uneg11<double>(b[0]), r123::uneg11<double>(b[2])};
+  const double v[2] = {r123::u01<double>(b[1]), r123::u01<double>(b[3])};
+  const auto [sin, cos] = xsimd::sincos(Pair::load_unaligned(u) * Pair(3.141592653589793));
+  const Pair r = xsimd::sqrt(Pair(-2.0) * xsimd::log(Pair::load_unaligned(v)));
+  const Pair x = sin * r, y = cos * r;
+  return {x.get(0), y.get(0), x.get(1), y.get(1)};
 }
 
 // Four independent uniform deviates in (0, 1].
