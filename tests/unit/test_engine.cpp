@@ -208,14 +208,17 @@ TEST(Rng, NormalsAreIndependentStandardNormals) {
 }
 
 TEST(Engine, FastKernelMatchesReferenceKernel) {
-  // |F_fast - F_reference| <= 1e-12 sum_j |F_ij| for every element (net forces nearly cancel).
+  // |F_fast - F_reference| <= 1e-12 sum_j |F_ij| for every element (net forces nearly cancel);
+  // phi_variety false: every phi = 1, the kernel's path without the division by phi^2.
   for (int dim : {2, 3})
     for (bool periodic : {false, true})
-      for (bool one_type : {true, false}) {
+      for (bool one_type : {true, false})
+        for (bool phi_variety : {true, false}) {
         test_support::RandomSystemSpec spec;
         spec.dim = dim;
         spec.periodic = periodic;
         spec.one_type = one_type;
+        spec.phi_variety = phi_variety;
         spec.elements = dim == 3 ? 1500 : 500;
         spec.density = dim == 3 ? 0.7 : 0.9;
         Engine e(test_support::random_config(spec));
@@ -238,7 +241,8 @@ TEST(Engine, FastKernelMatchesReferenceKernel) {
         for (Slot i = 0; i < s.slots(); ++i) {
           if (!s.alive(i)) continue;
           EXPECT_LE(norm(fast[i] - reference[i]), 1e-12 * magnitude[i])
-              << dim << "D periodic=" << periodic << " one_type=" << one_type << " slot " << i;
+              << dim << "D periodic=" << periodic << " one_type=" << one_type << " phi_variety=" << phi_variety
+              << " slot " << i;
           checked += magnitude[i] > 0 ? 1 : 0;
         }
         EXPECT_GT(checked, s.live() / 2);

@@ -58,6 +58,19 @@ Vec3 wall_force(const ForceField& ff, const Vec3& x) {
   return f;
 }
 
+template <int D, bool kOneType, bool kUnitPhi>
+void short_rows(const ShortKernelInput& in, const ElementStore& s, const neighbors::VerletList& list,
+                const ForceField& ff, std::vector<Vec3>& force) {
+  const std::size_t n = s.slots();
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    force[i] = s.alive(i) && s.kind[i] == ElementKind::Sce
+                   ? short_row_force_simd<D, kOneType, kUnitPhi>(in, list, i) + wall_force(ff, s.position[i])
+                   : Vec3{};
+  }
+}
+
 template <int D, bool kOneType>
 void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
                        std::vector<Vec3>& force, ForceWorkspace& work) {
@@ -65,22 +78,21 @@ void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list,
   const LawArrays laws(*ff.pairs);
   work.records.resize(n);
   KernelRecord* rec = work.records.data();
-#pragma omp parallel for schedule(static)
+  bool unit_phi = true;  // every slot (dead ones too: rows list them) fully polymerized, not depolymerizing
+#pragma omp parallel for schedule(static) reduction(&& : unit_phi)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = s.position[i];
     rec[i] = {x.x, x.y, x.z, signed_phi(s.phi[i], s.phi_state[i])};
+    unit_phi = unit_phi && rec[i].q == 1.0;
   }
   ShortKernelInput in{rec, &laws, {0, 0, 0}, {0, 0, 0}};
   for (int a = 0; a < D; ++a)
     if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
   force.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t ii = 0; ii < n; ++ii) {
-    const Slot i = static_cast<Slot>(ii);
-    force[i] = s.alive(i) && s.kind[i] == ElementKind::Sce
-                   ? short_row_force_simd<D, kOneType>(in, list, i) + wall_force(ff, s.position[i])
-                   : Vec3{};
-  }
+  if (unit_phi)
+    short_rows<D, kOneType, true>(in, s, list, ff, force);
+  else
+    short_rows<D, kOneType, false>(in, s, list, ff, force);
 }
 
 template <int D>

@@ -50,7 +50,9 @@ struct ShortKernelInput {
   double L[3], inv_L[3];  // periodic lengths, 0 on open axes
 };
 
-template <int D, bool kOneType>
+// kUnitPhi: every element in the rows has phi = 1 and polymerizes (q = 1): the same values without
+// the division by phi^2 (x / 1 = x exactly).
+template <int D, bool kOneType, bool kUnitPhi>
 Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletList& list, Slot i) {
   using simd::vd;
   using simd::vi;
@@ -96,10 +98,16 @@ Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletLis
     const vi abs_bits = qbits & 0x7fffffffffffffffLL;
     const vd phi = phi_i * (vd)abs_bits;
     const vd dep = simd::select(dep_j, simd::broadcast(1.0), simd::broadcast(dep_i));
-    const vd e = simd::exp(rho - rho_k * r2 / (phi * phi));  // phi = 0: inf or nan, masked below
-    const vd a = alpha + dep * (8.0 * (1.0 - phi));
+    vd e, a;
+    vi ok;
+    if constexpr (kUnitPhi) {
+      e = simd::exp(rho - rho_k * r2), a = alpha, ok = r2 < rc2;
+    } else {
+      e = simd::exp(rho - rho_k * r2 / (phi * phi));  // phi = 0: inf or nan, masked below
+      a = alpha + dep * (8.0 * (1.0 - phi));
+      ok = (r2 < rc2 * simd::max(simd::broadcast(1.0), phi * phi)) & (phi > 0.0);
+    }
     const vd fr = pref * e * (2.0 * e - a);
-    const vi ok = (r2 < rc2 * simd::max(simd::broadcast(1.0), phi * phi)) & (phi > 0.0);
     const vd f = simd::select(ok, fr, vd{});
     fx += f * dx, fy += f * dy, fz += f * dz;
   }
