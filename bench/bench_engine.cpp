@@ -65,7 +65,7 @@ void run_growth(benchmark::State& state) {
   const double rate = static_cast<double>(state.range(2)) / 1000.0;
   auto e = sempp::bench::fcc_workload(L, true);
   e->run(20);
-  const auto builds = e->neighbor_list().builds();
+  const auto builds = e->neighbor_list().builds(), relists = e->neighbor_list().relists();
   double element_steps = 0.0, due = 0.0;
   std::uint64_t k = 0;
   for (auto _ : state) {
@@ -82,6 +82,7 @@ void run_growth(benchmark::State& state) {
   state.counters["elements"] = static_cast<double>(e->elements.live());
   state.counters["element_steps_per_s"] = benchmark::Counter(element_steps, benchmark::Counter::kIsRate);
   state.counters["rebuilds"] = static_cast<double>(e->neighbor_list().builds() - builds);
+  state.counters["relists"] = static_cast<double>(e->neighbor_list().relists() - relists);
 }
 
 // One full neighbour-list rebuild (compaction, sort by bin, both lists) of the Cells1000 workload.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -73,6 +74,11 @@ TEST_P(NeighborLists, EqualAllPairsOracleThroughMovesInsertionsRemovals) {
     const double amp = round % 7 == 6 ? 0.8 * skin : 0.12 * skin;
     for (Slot i = 0; i < e.elements.slots(); ++i)
       for (int a = 0; a < spec.dim; ++a) e.elements.position[i][a] += amp * u(gen) / std::sqrt(spec.dim);
+    if (round % 7 == 1)  // a few elements jump past skin/2: re-listed one by one
+      for (int k = 0; k < 5; ++k) {
+        const Slot i = std::uniform_int_distribution<Slot>(0, static_cast<Slot>(e.elements.slots() - 1))(gen);
+        e.elements.position[i][0] += 0.8 * skin;
+      }
     // Insertions at parents' positions and removals.
     for (int k = 0; k < 6; ++k) {
       const Slot parent = std::uniform_int_distribution<Slot>(0, static_cast<Slot>(e.elements.slots() - 1))(gen);
@@ -99,8 +105,12 @@ TEST_P(NeighborLists, EqualAllPairsOracleThroughMovesInsertionsRemovals) {
     e.elements.advance_ramps(0.05 * (round + 1), killed);
     for (Slot s : killed) --e.cells[e.elements.cell[s]].elements;
   }
-  // The point of the exercise: most rounds reused the lists through insertions and removals.
+  // The point of the exercise: most rounds reused the lists through insertions and removals, and
+  // some re-listed the few elements that had moved past skin/2 (relist_moved).
   EXPECT_GE(incremental_rounds, 20u);
+  EXPECT_GT(e.neighbor_list().relists(), 0u);
+  std::printf("%zu of 40 rounds without a full build, %zu re-listing rounds\n", incremental_rounds,
+              e.neighbor_list().relists());
 }
 
 INSTANTIATE_TEST_SUITE_P(Boundaries, NeighborLists,

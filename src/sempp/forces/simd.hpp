@@ -6,12 +6,7 @@
 // The width is fixed at compile time, so results do not depend on the thread count.
 #include <cstdint>
 
-// GCC 12 warns about _mm512_undefined_pd inside its own intrinsics headers (a false positive).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <xsimd/xsimd.hpp>
-#pragma GCC diagnostic pop
+#include "sempp/core/xsimd.hpp"
 
 namespace sempp::simd {
 

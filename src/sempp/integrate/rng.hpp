@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-#include <xsimd/xsimd.hpp>
+#include "sempp/core/xsimd.hpp"
 
 namespace sempp::rng {
 

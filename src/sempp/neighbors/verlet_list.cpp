@@ -36,8 +36,10 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
   const double radius = pt.max_reach() * cap_max * cap_max + skin_;
   std::vector<Vec3> wrapped(n);
   for (std::size_t i = 0; i < n; ++i) wrapped[i] = box.wrap(build_position_[i]);
-  CellGrid grid;
+  CellGrid& grid = grid_;
   grid.build(wrapped, box, 0.5 * radius, [&](Slot i) { return is_sce(s, i); });
+  off_grid_.assign(n, 0);
+  off_grid_slots_.clear();
   const std::vector<Slot>& members = grid.members();
 
   // One pass with the stride of the last build; rows that fit are repacked to the stride this
@@ -182,10 +184,77 @@ bool VerletList::needs_rebuild(const ElementStore& s) const {
   return rebuild;
 }
 
+bool VerletList::relist_moved(const ElementStore& s, const PairTable& pt, const Box& box, std::size_t max_off_grid) {
+  const std::size_t n = s.slots();
+  if (build_position_.size() != n || off_grid_.size() != n) return false;
+  const double limit2 = 0.25 * skin_ * skin_;
+  std::vector<Slot> moved;
+  std::size_t leaving = 0;
+  for (Slot i = 0; i < n; ++i) {
+    if (!s.alive(i)) continue;
+    if (s.phi[i] > cap_[i]) return false;
+    if (norm2(s.position[i] - build_position_[i]) <= limit2) continue;
+    moved.push_back(i);
+    leaving += is_sce(s, i) && !off_grid_[i] ? 1 : 0;
+  }
+  if (off_grid_slots_.size() + leaving > max_off_grid) return false;
+  for (Slot k : moved) {
+    build_position_[k] = s.position[k];
+    if (nuclei_ > 0) long_dirty_ = true;
+    if (!is_sce(s, k)) continue;  // a nucleus: long list only
+    const Slot* old_row = row(k);
+    for (std::uint32_t e = 0; e < count_[k]; ++e) erase(old_row[e], k);
+    count_[k] = 0;
+    std::fill_n(entries_.begin() + static_cast<std::size_t>(k) * stride_, stride_, k);
+    if (!off_grid_[k]) off_grid_[k] = 1, off_grid_slots_.push_back(k);
+    const Vec3 xk = build_position_[k];
+    bool fits = true;
+    auto consider = [&](Slot j) {
+      if (!fits || j == k || !is_sce(s, j)) return;
+      const double rl = pt.reach(s.type[k], s.type[j]) * cap_[k] * cap_[j] + skin_;
+      if (norm2(box.minimum_image(xk - build_position_[j])) >= rl * rl) return;
+      if (count_[k] >= stride_ || count_[j] >= stride_) {
+        fits = false;
+        return;
+      }
+      append(s, pt, k, j);
+      erase(j, k);  // (listed once even where round-off made the old pair one-sided)
+      append(s, pt, j, k);
+    };
+    grid_.for_each_near(box.wrap(xk), 2, [&](Slot j) {
+      if (!off_grid_[j]) consider(j);
+    });
+    for (Slot j : off_grid_slots_) consider(j);
+    if (!fits) return false;
+  }
+  if (!moved.empty()) ++relists_;
+  return true;
+}
+
+void VerletList::append(const ElementStore& s, const PairTable& pt, Slot a, Slot b) {
+  const std::size_t e = static_cast<std::size_t>(a) * stride_ + count_[a]++;
+  entries_[e] = b;
+  law_[e] = static_cast<std::uint8_t>(pt.law_index(s.cell[a] == s.cell[b], s.type[a], s.type[b]));
+}
+
+void VerletList::erase(Slot a, Slot b) {
+  Slot* r = entries_.data() + static_cast<std::size_t>(a) * stride_;
+  std::uint8_t* l = law_.data() + static_cast<std::size_t>(a) * stride_;
+  const std::uint32_t m = count_[a];
+  const std::uint32_t at = static_cast<std::uint32_t>(std::find(r, r + m, b) - r);
+  if (at == m) return;
+  std::copy(r + at + 1, r + m, r + at);
+  std::copy(l + at + 1, l + m, l + at);
+  r[m - 1] = a, l[m - 1] = 0;  // padding
+  --count_[a];
+}
+
 bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s, const PairTable& pt) {
   build_position_.push_back(build_position_[parent]);
   cap_.push_back(cap_[parent]);
   count_.push_back(0);
+  off_grid_.push_back(1);
+  if (s.kind[child] == ElementKind::Sce) off_grid_slots_.push_back(child);
   entries_.resize(static_cast<std::size_t>(child + 1) * stride_, child);  // an empty, padded row
   law_.resize(entries_.size());
   long_dirty_ = true;
@@ -214,7 +283,7 @@ bool VerletList::add_copy(Slot parent, Slot child, const ElementStore& s, const 
 std::size_t VerletList::bytes() const {
   return entries_.capacity() * sizeof(Slot) + law_.capacity() + count_.capacity() * sizeof(std::uint32_t) +
          long_pairs_.capacity() * sizeof(std::pair<Slot, Slot>) + build_position_.capacity() * sizeof(Vec3) +
-         cap_.capacity() * sizeof(double);
+         cap_.capacity() * sizeof(double) + off_grid_.capacity() + off_grid_slots_.capacity() * sizeof(Slot);
 }
 
 }  // namespace sempp::neighbors

@@ -43,6 +43,13 @@ class VerletList {
   // True when some element moved more than skin/2 since the build or its phi exceeds its cap.
   bool needs_rebuild(const ElementStore& s) const;
 
+  // Instead of a rebuild: every element that moved more than skin/2 takes its position as build
+  // position, a new row, and its place in its new neighbours' rows (leaving its old ones'), found
+  // in the bins of the last build plus the elements already re-listed or inserted since. Returns
+  // false (a full build is then due) when a phi exceeds its cap, more than max_off_grid elements
+  // would be off those bins, or a row overflows.
+  bool relist_moved(const ElementStore& s, const PairTable& pt, const Box& box, std::size_t max_off_grid);
+
   // Registers `child`, the newest slot, inserted at the position of `parent`. Returns false when a
   // row overflows; the list must then be rebuilt before forces are computed.
   bool add_copy(Slot parent, Slot child, const ElementStore& s, const PairTable& pt);
@@ -58,11 +65,14 @@ class VerletList {
   const std::vector<Vec3>& build_positions() const { return build_position_; }
 
   std::size_t builds() const { return builds_; }
+  std::size_t relists() const { return relists_; }  // successful relist_moved calls
   std::size_t bytes() const;
 
  private:
   void build_short(const ElementStore& s, const PairTable& pt, const Box& box);
   void repack(std::uint32_t stride);  // rows that fit, moved to rows of another stride
+  void append(const ElementStore& s, const PairTable& pt, Slot a, Slot b);  // b at the end of row a
+  void erase(Slot a, Slot b);                                                // b out of row a
   double long_radius(const ElementStore& s, const PairTable& pt, Slot n, Slot j) const;
 
   double skin_ = 0.0;
@@ -73,9 +83,12 @@ class VerletList {
   std::vector<std::pair<Slot, Slot>> long_pairs_;
   std::vector<Vec3> build_position_;
   std::vector<double> cap_;
+  CellGrid grid_;                          // bins of the SCE build positions of the last build
+  std::vector<std::uint8_t> off_grid_;     // 1: re-listed or inserted since (not where grid_ has it)
+  std::vector<Slot> off_grid_slots_;       // those SCEs, in the order they left the bins
   std::size_t nuclei_ = 0;
   bool long_dirty_ = false;
-  std::size_t builds_ = 0;
+  std::size_t builds_ = 0, relists_ = 0;
 };
 
 }  // namespace sempp::neighbors

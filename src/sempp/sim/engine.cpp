@@ -141,7 +141,11 @@ void Engine::full_rebuild() {
 
 void Engine::refresh_lists() {
   const bool too_many_dead = elements.dead() > elements.slots() / 10;
-  if (rebuild_requested_ || too_many_dead || list_.needs_rebuild(elements))
+  // Up to 1 % of the elements re-listed one by one (insertions included) before a full rebuild
+  // compacts and sorts the store again.
+  const std::size_t max_off_grid = elements.slots() / 100 + 16;
+  if (rebuild_requested_ || too_many_dead ||
+      (list_.needs_rebuild(elements) && !list_.relist_moved(elements, config_.pairs, config_.box, max_off_grid)))
     full_rebuild();
   else if (list_.long_dirty())
     list_.build_long(elements, config_.pairs, config_.box);
