@@ -3,6 +3,7 @@
 // against all-pairs forces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -99,6 +100,14 @@ TEST_P(NeighborLists, EqualAllPairsOracleThroughMovesInsertionsRemovals) {
     const auto oracle = neighbors::all_interacting_pairs(e.elements, e.config().pairs, e.config().box);
     ASSERT_GT(oracle.size(), 100u);
     ASSERT_EQ(listed_pairs(e), oracle) << "round " << round;
+    const auto& list = e.neighbor_list();  // symmetric rows (the kernel's row marking relies on it)
+    for (Slot i = 0; i < e.elements.slots(); ++i)
+      for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
+        const Slot j = list.row(i)[k];
+        const Slot* rj = list.row(j);
+        ASSERT_NE(std::find(rj, rj + list.row_size(j), i), rj + list.row_size(j))
+            << "round " << round << ": " << j << " in row " << i << " but not " << i << " in row " << j;
+      }
     expect_forces_match_oracle(e);
     // Let ramps advance so phi changes too.
     std::vector<Slot> killed;

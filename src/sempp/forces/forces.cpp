@@ -58,19 +58,6 @@ Vec3 wall_force(const ForceField& ff, const Vec3& x) {
   return f;
 }
 
-template <int D, bool kOneType, bool kUnitPhi>
-void short_rows(const ShortKernelInput& in, const ElementStore& s, const neighbors::VerletList& list,
-                const ForceField& ff, std::vector<Vec3>& force) {
-  const std::size_t n = s.slots();
-#pragma omp parallel for schedule(static)
-  for (std::size_t ii = 0; ii < n; ++ii) {
-    const Slot i = static_cast<Slot>(ii);
-    force[i] = s.alive(i) && s.kind[i] == ElementKind::Sce
-                   ? short_row_force_simd<D, kOneType, kUnitPhi>(in, list, i) + wall_force(ff, s.position[i])
-                   : Vec3{};
-  }
-}
-
 template <int D, bool kOneType>
 void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list, const ForceField& ff, const Box& box,
                        std::vector<Vec3>& force, ForceWorkspace& work) {
@@ -78,21 +65,37 @@ void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list,
   const LawArrays laws(*ff.pairs);
   work.records.resize(n);
   KernelRecord* rec = work.records.data();
-  bool unit_phi = true;  // every slot (dead ones too: rows list them) fully polymerized, not depolymerizing
-#pragma omp parallel for schedule(static) reduction(&& : unit_phi)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = s.position[i];
     rec[i] = {x.x, x.y, x.z, signed_phi(s.phi[i], s.phi_state[i])};
-    unit_phi = unit_phi && rec[i].q == 1.0;
+  }
+  // Rows holding an element with q != 1 (ramping, swollen, dead: rows list dead slots) take the
+  // general path; the others the path without phi (kUnitPhi). Rows are symmetric, so the rows
+  // holding k are those of k's neighbours.
+  std::vector<std::uint8_t>& mixed = work.mixed_row;
+  mixed.assign(n, 0);
+  for (Slot k = 0; k < n; ++k) {
+    if (rec[k].q == 1.0) continue;
+    mixed[k] = 1;
+    const Slot* row = list.row(k);
+    for (std::uint32_t e = 0; e < list.row_size(k); ++e) mixed[row[e]] = 1;
   }
   ShortKernelInput in{rec, &laws, {0, 0, 0}, {0, 0, 0}};
   for (int a = 0; a < D; ++a)
     if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
   force.resize(n);
-  if (unit_phi)
-    short_rows<D, kOneType, true>(in, s, list, ff, force);
-  else
-    short_rows<D, kOneType, false>(in, s, list, ff, force);
+#pragma omp parallel for schedule(static)
+  for (std::size_t ii = 0; ii < n; ++ii) {
+    const Slot i = static_cast<Slot>(ii);
+    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
+      force[i] = Vec3{};
+      continue;
+    }
+    const Vec3 f = mixed[i] ? short_row_force_simd<D, kOneType, false>(in, list, i)
+                            : short_row_force_simd<D, kOneType, true>(in, list, i);
+    force[i] = f + wall_force(ff, s.position[i]);
+  }
 }
 
 template <int D>

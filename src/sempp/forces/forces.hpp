@@ -3,6 +3,7 @@
 // walls, and the same sums for the energy. Each element writes only its own force (full short
 // list); long (nucleus) pairs are evaluated in parallel and scattered in list order. The result
 // is therefore bit-identical for any number of threads.
+#include <cstdint>
 #include <vector>
 
 #include "sempp/core/box.hpp"
@@ -30,6 +31,7 @@ struct ForceWorkspace {
   ~ForceWorkspace();
   std::vector<KernelRecord> records;  // per element, for the fast kernel
   std::vector<Vec3> pair_force;       // per long pair
+  std::vector<std::uint8_t> mixed_row;  // per element: its row holds an element with phi != 1
 };
 
 // force[i] = total force on slot i (N); zero for dead slots.

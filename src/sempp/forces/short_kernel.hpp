@@ -50,8 +50,8 @@ struct ShortKernelInput {
   double L[3], inv_L[3];  // periodic lengths, 0 on open axes
 };
 
-// kUnitPhi: every element in the rows has phi = 1 and polymerizes (q = 1): the same values without
-// the division by phi^2 (x / 1 = x exactly).
+// kUnitPhi: i and every element in its row have phi = 1 and polymerize (q = 1): the same values
+// without the division by phi^2 and the phi terms (x / 1 = x, 8 (1 - 1) = 0 exactly).
 template <int D, bool kOneType, bool kUnitPhi>
 Vec3 short_row_force_simd(const ShortKernelInput& in, const neighbors::VerletList& list, Slot i) {
   using simd::vd;

@@ -54,20 +54,21 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
     std::uint32_t needed = 0;
 #pragma omp parallel reduction(max : needed)
     {
-      std::vector<double> cx, cy, cz, r2;  // candidates of one bin, at their images
+      std::vector<double> cx, cy, cz, sx, sy, sz, r2;  // candidates of one bin and their image shifts
       std::vector<Slot> cj;
       std::vector<std::uint32_t> near;
       bool distinct_images = true;
 #pragma omp for schedule(dynamic, 16)
       for (std::size_t b = 0; b < grid.bins(); ++b) {
         if (grid.first(b) == grid.first(b + 1)) continue;
-        cx.clear(), cy.clear(), cz.clear(), cj.clear();
+        cx.clear(), cy.clear(), cz.clear(), sx.clear(), sy.clear(), sz.clear(), cj.clear();
         grid.for_each_near_bin(grid.bin_center(b), 2, [&](std::uint32_t begin, std::uint32_t end, const Vec3* image) {
           distinct_images = image != nullptr;
           const Vec3 shift = image ? *image : Vec3{};
           for (std::uint32_t m = begin; m < end; ++m) {
             const Vec3& x = wrapped[members[m]];
-            cx.push_back(x.x + shift.x), cy.push_back(x.y + shift.y), cz.push_back(x.z + shift.z);
+            cx.push_back(x.x), cy.push_back(x.y), cz.push_back(x.z);
+            sx.push_back(shift.x), sy.push_back(shift.y), sz.push_back(shift.z);
             cj.push_back(members[m]);
           }
         });
@@ -78,8 +79,10 @@ void VerletList::build_short(const ElementStore& s, const PairTable& pt, const B
           const Slot i = members[mi];
           const Vec3 xi = wrapped[i];
           if (distinct_images) {
+            // (x_i - x_j) - shift: exactly the negative of the same pair seen from j, so rows are
+            // symmetric (j in row i iff i in row j) down to the last bit.
             for (std::size_t k = 0; k < nc; ++k) {  // vectorised
-              const double dx = xi.x - cx[k], dy = xi.y - cy[k], dz = xi.z - cz[k];
+              const double dx = (xi.x - cx[k]) - sx[k], dy = (xi.y - cy[k]) - sy[k], dz = (xi.z - cz[k]) - sz[k];
               r2[k] = dx * dx + dy * dy + dz * dz;
             }
           } else {

@@ -3,7 +3,8 @@
 //
 // Short list: a full list of SCE-SCE pairs in fixed-stride rows (row i holds every j with
 // |x_i - x_j| < r_c(t_i, t_j) cap_i cap_j + skin at build time), so each element sums its own
-// force without write conflicts. Long list: a half list of the pairs with a nucleus, whose range
+// force without write conflicts. Rows are symmetric: j in row i iff i in row j. Long list: a
+// half list of the pairs with a nucleus, whose range
 // R_nuc + 2.5 r_eq exceeds the SCE cutoff.
 //
 // The lists stay valid while every element has moved less than skin/2 since the build and no
