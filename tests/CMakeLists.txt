@@ -54,8 +54,13 @@ sempp_test(test_remodeling unit/test_remodeling.cpp)
 target_link_libraries(test_remodeling PRIVATE sempp_io)
 target_compile_definitions(test_remodeling PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Cell cycle: the cycle as data, divisions, colonies against a branching process.
-sempp_test(test_cell_cycle unit/test_cell_cycle.cpp)
-target_link_libraries(test_cell_cycle PRIVATE sempp_io)
+# ColonySize.* (four seeded colony runs, a statistical acceptance check) runs with the validation label.
+add_executable(test_cell_cycle unit/test_cell_cycle.cpp)
+target_link_libraries(test_cell_cycle PRIVATE sempp GTest::gtest_main sempp_io)
+gtest_discover_tests(test_cell_cycle DISCOVERY_TIMEOUT 60 TEST_FILTER "-ColonySize.*"
+                     PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+gtest_discover_tests(test_cell_cycle DISCOVERY_TIMEOUT 60 TEST_FILTER "ColonySize.*"
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 target_compile_definitions(test_cell_cycle PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Juxtacrine signaling: kinetics, contact weights, intensity, the one-element ensembles of Fig. 17.
 sempp_test(test_juxtacrine unit/test_juxtacrine.cpp)

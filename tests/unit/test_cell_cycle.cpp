@@ -237,31 +237,57 @@ TEST(Division, ProliferationIn3DConservesElementsAndMakesTwoConnectedCells) {
   expect_clean_divisions(all, "proliferation_3d, 4 seeds");
 }
 
-TEST(Division, ColonyIn2DEveryDivisionIsCleanAndCellsStayInSize) {
-  // The scenario grows with growth_target = type: with the paper's doubling a daughter of an unequal
-  // split doubles its own count and the extremes drift (measured: 228 SCEs = 2.07 N after a 0.80 split).
-  auto sim = load("colony_2d", {"stages.proliferate.duration=250"});
-  const double n = sim->scenario().types[0].elements;  // N, the nucleus included
+namespace {
+
+struct SizeRecord {
+  std::vector<DivisionRecord> divisions;
+  double n = 0, smallest = 0, largest = 0, average = 0, start = 0;
+};
+
+// colony_2d for 250 s (three generations): divisions and the SCEs per cell every 1000 steps.
+SizeRecord colony_2d_sizes(int seed) {
+  auto sim = load("colony_2d", {"stages.proliferate.duration=250", "system.seed=" + std::to_string(seed)});
+  SizeRecord out;
+  out.n = sim->scenario().types[0].elements;  // N, the nucleus included
   std::vector<double> lo, hi, mean;
-  const auto r = divisions(*sim, 1.5 * 1.1 * 1.1, [&](const Simulation& s) {
+  out.divisions = divisions(*sim, 1.5 * 1.1 * 1.1, [&](const Simulation& s) {
     if (s.stage() != 1 || s.stage_step() % 1000 != 0) return;
     const Observation o = s.observe();
     lo.push_back(value_of(o, "sce_per_cell_min")), hi.push_back(value_of(o, "sce_per_cell_max"));
     mean.push_back(value_of(o, "sce_per_cell_mean"));
   });
-  EXPECT_GE(r.size(), 7u);  // three generations
-  expect_clean_divisions(r, "colony_2d, 250 s");
-  const double smallest = *std::min_element(lo.begin(), lo.end()), largest = *std::max_element(hi.begin(), hi.end());
-  const double average = std::accumulate(mean.begin(), mean.end(), 0.0) / static_cast<double>(mean.size());
-  std::printf("SCEs per cell over the run: %.0f to %.0f (%.2f N to %.2f N, N = %.0f), mean over time %.2f N "
-              "(%.0f at the start)\n",
-              smallest, largest, smallest / n, largest / n, n, average / n, mean.front());
-  EXPECT_GE(smallest, 0.7 * n);
-  EXPECT_LE(largest, 2.0 * n);
+  out.smallest = *std::min_element(lo.begin(), lo.end()), out.largest = *std::max_element(hi.begin(), hi.end());
+  out.average = std::accumulate(mean.begin(), mean.end(), 0.0) / static_cast<double>(mean.size());
+  out.start = mean.front();
+  std::printf("colony_2d seed %d: SCEs per cell over the run: %.0f to %.0f (%.2f N to %.2f N, N = %.0f), mean over "
+              "time %.2f N (%.0f at the start)\n",
+              seed, out.smallest, out.largest, out.smallest / out.n, out.largest / out.n, out.n, out.average / out.n,
+              out.start);
+  return out;
+}
+
+}  // namespace
+
+TEST(Division, ColonyIn2DEveryDivisionIsCleanAndCellsAverageNTo2N) {
+  // The scenario grows with growth_target = type: with the paper's doubling a daughter of an unequal
+  // split doubles its own count and the extremes drift (measured: 228 SCEs = 2.07 N after a 0.80 split).
+  const SizeRecord r = colony_2d_sizes(1);
+  EXPECT_GE(r.divisions.size(), 7u);  // three generations
+  expect_clean_divisions(r.divisions, "colony_2d, 250 s");
   // Over the cycles the count averages between the SCEs a cell starts with (N less those the nucleus
   // displaced) and twice that.
-  EXPECT_GE(average, mean.front());
-  EXPECT_LE(average, 2.0 * mean.front());
+  EXPECT_GE(r.average, r.start);
+  EXPECT_LE(r.average, 2.0 * r.start);
+}
+
+// Validation (label "validation", four seeds): every cell stays within [0.7 N, 2 N]. Known to fail
+// (issue 7): seed 1 reaches 0.66 N after a 0.54 split at 8 cells; seeds 2-4 stay at 0.84-0.88 N.
+TEST(ColonySize, ElementsPerCellStayWithin07NAnd2N) {
+  for (int seed : {1, 2, 3, 4}) {
+    const SizeRecord r = colony_2d_sizes(seed);
+    EXPECT_GE(r.smallest, 0.7 * r.n) << "seed " << seed;
+    EXPECT_LE(r.largest, 2.0 * r.n) << "seed " << seed;
+  }
 }
 
 // ---------------------------------------------------------------- colonies
