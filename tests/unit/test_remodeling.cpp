@@ -249,6 +249,65 @@ TEST(MigrationEvents, SameRunAtAnyThreadCountAndAfterAResume) {
   EXPECT_TRUE(one == resumed) << "resumed half-way";
 }
 
+TEST(MigrationEvents, ResumedRunHasTheOriginalsSlotsAndPositionsAtEveryStep) {
+  // Events every 0.5 s with 1 s ramps: removals end at event times, the checkpoint at 2.5 s of the
+  // migration stage among them, so elements die in the first step after it. The run that wrote the
+  // checkpoint keeps their slots listed until its next rebuild; the resumed run must too (it once
+  // rebuilt after that step's ramps and dropped them: the forces differed in the last bits for a
+  // few hundred steps, and in a Debug build up to the end).
+  omp_set_num_threads(1);
+  const std::vector<std::string> short_run = {"stages.adhere.duration=1.0", "stages.migrate.duration=3.0",
+                                              "output.checkpoint_interval=2.5"};
+  struct Columns {
+    std::vector<ElementId> id;
+    std::vector<Vec3> position;
+    std::vector<double> phi;
+    bool operator==(const Columns&) const = default;
+  };
+  auto columns = [](const Simulation& s) {
+    const ElementStore& st = s.engine().elements;
+    return Columns{st.id, st.position, st.phi};
+  };
+  struct Original : RunObserver {
+    std::function<Columns(const Simulation&)> columns;
+    std::string saved;
+    std::vector<Columns> after;  // every step after the checkpoint
+    std::size_t dead_after_first = 0;
+    void checkpoint(const Simulation& s) override {
+      if (s.stage() == 1 && saved.empty()) saved = s.save_state();
+    }
+    void progress(const Simulation& s) override {
+      if (saved.empty()) return;
+      if (after.empty()) dead_after_first = s.engine().elements.dead();
+      after.push_back(columns(s));
+    }
+  } original;
+  original.columns = columns;
+  auto a = load("circling_b", short_run);
+  a->run(original);
+  ASSERT_FALSE(original.saved.empty());
+  ASSERT_EQ(original.after.size(), 500u);
+  EXPECT_GT(original.dead_after_first, 0u) << "no removal ends in the first step after the checkpoint";
+
+  struct Resumed : RunObserver {
+    std::function<Columns(const Simulation&)> columns;
+    const std::vector<Columns>* expected = nullptr;
+    std::size_t k = 0, differing = 0, first = 0;
+    void progress(const Simulation& s) override {
+      if (k < expected->size() && !(columns(s) == (*expected)[k]) && differing++ == 0) first = k + 1;
+      ++k;
+    }
+  } resumed;
+  resumed.columns = columns;
+  resumed.expected = &original.after;
+  auto b = load("circling_b", short_run);
+  b->load_state(original.saved);
+  b->run(resumed);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(resumed.k, original.after.size());
+  EXPECT_EQ(resumed.differing, 0u) << "first at step " << resumed.first << " after the checkpoint";
+}
+
 // ---------------------------------------------------------------- migration (Figs. 12, 13)
 
 namespace {

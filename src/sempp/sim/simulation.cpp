@@ -219,6 +219,12 @@ void Simulation::run(RunObserver& observer) {
       if (std::find(st.processes.begin(), st.processes.end(), process_names_[k]) != st.processes.end())
         active.push_back(processes_[k].get());
     apply_stage_settings();
+    // A resumed run rebuilds its lists now, from the saved state with this stage's laws, as the
+    // run that wrote the checkpoint did just before saving it. Left to the first step, the rebuild
+    // would come after that step's phi ramps and drop the slots of elements whose removal ends
+    // there, which the original run keeps listed (exerting no force) until its next rebuild: the
+    // rows, and so the lanes the pair forces are summed in, would differ in the last bits.
+    if (resumed_) engine_->rebuild_now();
     if (stage_step_ == 0 && !resumed_) {  // a resumed stage has its frozen flags in the state
       apply_constraints();
       for (Process* p : active) p->begin_stage(*this);
