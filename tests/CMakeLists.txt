@@ -103,3 +103,12 @@ endforeach()
 target_link_libraries(fuzz_replay_checkpoint PRIVATE ZLIB::ZLIB)
 target_compile_definitions(fuzz_replay_checkpoint PRIVATE
                            SEMPP_FUZZ_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/checkpoint_scenario.toml")
+# Soak (issue #11): a 2D colony SIGKILLed at seeded random times and resumed for SEMPP_SOAK_MINUTES
+# (default 30) of wall time, against an uninterrupted run (exact final state, memory per element);
+# about twice that in all. `ctest --preset soak`; docs/hardening.md. Its 20-second version runs in
+# the default suite (memory only reported there).
+add_test(NAME soak COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/soak.py $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(soak PROPERTIES LABELS soak ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" TIMEOUT 14400)
+add_test(NAME soak_smoke COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/soak.py $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(soak_smoke PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;SEMPP_SOAK_MINUTES=0.33;SEMPP_SOAK_MEMORY=report;SEMPP_SOAK_DIR=${CMAKE_CURRENT_BINARY_DIR}/soak_smoke")
