@@ -81,6 +81,16 @@ def state_step(state):
     return struct.unpack_from("<Q", state, at + 8)[0]
 
 
+def cpu_seconds(pid):
+    """User + system CPU time of a running process (None once it is gone)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return None
+
+
 def resident_kib(pid):
     """VmRSS and VmHWM of a process, in KiB (None once it is gone)."""
     try:
@@ -142,6 +152,7 @@ class Run:
         return info
 
     def kill(self):
+        self.last_cpu = cpu_seconds(self.proc.pid)
         self.proc.send_signal(signal.SIGKILL)
         self.proc.wait()
 
@@ -253,9 +264,11 @@ class Soak(unittest.TestCase):
             at = time.monotonic() - t0
             where = (f"last checkpoint t = {last['time']:g} s (step {last['step']}), {last['elements']} elements, "
                      f"{last['cells']} cells" if last else "before the first checkpoint")
-            kills.append({"wall": at, "lifetime": life, "resumes_from": last and last["time"]})
-            self.say(f"kill {len(kills):3d} at {at:7.1f} s ({time.monotonic() - cut.proc_start:6.1f} s into process "
-                     f"{cut.processes}): {where}")
+            lived = time.monotonic() - cut.proc_start
+            kills.append({"wall": at, "lifetime": life, "lived": lived, "cpu": cut.last_cpu,
+                          "resumes_from": last and last["time"]})
+            self.say(f"kill {len(kills):3d} at {at:7.1f} s ({lived:6.1f} s into process {cut.processes}, "
+                     f"{cut.last_cpu or 0:6.1f} s of CPU): {where}")
         with open(cut.ckpt, "rb") as fh:
             final_bytes = fh.read()
         final_meta, final_state = parse_checkpoint(final_bytes)
