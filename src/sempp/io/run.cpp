@@ -281,7 +281,10 @@ void run_scenario(const RunOptions& options) {
   }
   const std::unique_ptr<Simulation> simulation = make_simulation(loaded, options.scenario_path);
   Simulation& sim = *simulation;
-  if (resume) sim.load_state(resume->state);
+  if (resume) {
+    sim.load_state(resume->state);
+    std::string().swap(resume->state);  // loaded: only the metadata is needed from here on
+  }
   // The lists (box size), the first stage's walls and the time steps, before any output exists.
   const std::vector<std::string> warnings = sim.check_start();
   for (const std::string& w : warnings) std::cerr << "sempp: warning: " << w << "\n";
