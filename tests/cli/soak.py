@@ -340,11 +340,11 @@ class Soak(unittest.TestCase):
         for name, ok in tables.items():
             self.assertTrue(ok, f"{name} differs up to the final checkpoint")
         self.assertEqual(bad_frames, [], "frames differ")
-        self.assertGreater(final["elements"], first["elements"], "the colony did not grow")
-        if not self.judge_memory:
+        if not self.judge_memory:  # a short run (or a sanitizer build's) may end before the colony grows
             self.say("memory: reported, not judged (SEMPP_SOAK_MEMORY=report or under 5 minutes)")
             self.passed = True
             return
+        self.assertGreater(final["elements"], first["elements"], "the colony did not grow")
         for name, m in mem.items():
             self.assertIsNotNone(m.get("growth"), f"{name}: too few checkpoints in the memory windows")
             self.assertTrue(m["colony_grew"], f"{name}: the colony did not grow after warm-up")
