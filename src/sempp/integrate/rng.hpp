@@ -45,9 +45,9 @@ inline std::array<double, 4> normals(const Key& k, std::uint64_t sub = 0) {
   const auto b = bits(k, sub);
   const double u[2] = {r123::uneg11<double>(b[0]), r123::uneg11<double>(b[2])};
   const double v[2] = {r123::u01<double>(b[1]), r123::u01<double>(b[3])};
-  const auto [sin, cos] = xsimd::sincos(Pair::load_unaligned(u) * Pair(3.141592653589793));
+  const auto [sine, cosine] = xsimd::sincos(Pair::load_unaligned(u) * Pair(3.141592653589793));
   const Pair r = xsimd::sqrt(Pair(-2.0) * xsimd::log(Pair::load_unaligned(v)));
-  const Pair x = sin * r, y = cos * r;
+  const Pair x = sine * r, y = cosine * r;
   return {x.get(0), y.get(0), x.get(1), y.get(1)};
 }
 
