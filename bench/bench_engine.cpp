@@ -14,20 +14,26 @@
 
 namespace {
 
+// One engine step per iteration; sets `elements` and `element_steps_per_s`, returns the element-steps.
+double timed_steps(benchmark::State& state, sempp::Engine& e) {
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    e.step();
+    ++steps;
+  }
+  const double n = static_cast<double>(e.elements.live());
+  state.counters["elements"] = n;
+  state.counters["element_steps_per_s"] = benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsRate);
+  return n * static_cast<double>(steps);
+}
+
 void run_workload(benchmark::State& state, bool cells) {
   const int L = static_cast<int>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));
   auto engine = sempp::bench::fcc_workload(L, cells);
   engine->run(20);  // warm-up: first list build, memory
   const auto builds = engine->neighbor_list().builds();
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    engine->step();
-    ++steps;
-  }
-  const double n = static_cast<double>(engine->elements.live());
-  state.counters["elements"] = n;
-  state.counters["element_steps_per_s"] = benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsRate);
+  timed_steps(state, *engine);
   state.counters["rebuilds"] = static_cast<double>(engine->neighbor_list().builds() - builds);
 }
 
@@ -109,16 +115,9 @@ void run_scaling(benchmark::State& state) {
   omp_set_num_threads(1);
   auto e = sempp::bench::fcc_workload(static_cast<int>(state.range(0)), true);
   e->run(2);
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    e->step();
-    ++steps;
-  }
-  const double n = static_cast<double>(e->elements.live());
-  state.counters["elements"] = n;
-  state.counters["element_steps_per_s"] = benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsRate);
-  state.counters["ns_per_element_step"] = benchmark::Counter(n * static_cast<double>(steps) * 1e-9,
-                                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  const double element_steps = timed_steps(state, *e), n = static_cast<double>(e->elements.live());
+  state.counters["ns_per_element_step"] =
+      benchmark::Counter(element_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["list_bytes_per_element"] = static_cast<double>(e->neighbor_list().bytes()) / n;
   state.counters["peak_rss_bytes_per_element"] = peak_rss_bytes() / n;
 }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 
 #include "../support/cells.hpp"
@@ -156,18 +157,31 @@ TEST(StepGuard, InsertionsAtTheParentsPositionNeverTripIt) {
   EXPECT_EQ(e.elements.live(), 160u);
 }
 
-TEST(CoincidentGuard, FindsSettledPairsButNotCopiesRampingUp) {
+namespace {
+
+test_support::CellSpec two_d() {
   test_support::CellSpec c;
   c.dim = 2;
-  Engine e(test_support::cell_config(c));
-  const double r_eq = e.config().pairs.intra(0).r_eq;
+  return c;
+}
+
+// One cell of elements at (x, 0, 0), in the order given.
+void add_on_x_axis(Engine& e, std::initializer_list<double> xs) {
   e.add_cell(0);
   ElementInit init;
   init.drag = e.config().sce_drag[0];
-  for (double x : {0.0, 0.0, 3.0 * r_eq}) {
+  for (double x : xs) {
     init.position = {x, 0, 0};
     e.add_element(init);
   }
+}
+
+}  // namespace
+
+TEST(CoincidentGuard, FindsSettledPairsButNotCopiesRampingUp) {
+  Engine e(test_support::cell_config(two_d()));
+  const double r_eq = e.config().pairs.intra(0).r_eq;
+  add_on_x_axis(e, {0.0, 0.0, 3.0 * r_eq});
   const Slot copy = e.insert_copy(2, 0.05);  // at its parent's exact position, phi from 0
   e.compute_forces();
   const auto same = coincident_pairs(e.elements, e.neighbor_list(), e.config().box, 1e-9 * r_eq);
@@ -247,17 +261,9 @@ TEST(StepGuard, CopiesSeparatingFromTheirParentsAreExplainedEvenWhenTheirRampIsS
 }
 
 TEST(StepGuard, LongestUnexplainedMoveSkipsOnlyElementsOverlappingAFreshCopy) {
-  test_support::CellSpec c;
-  c.dim = 2;
-  Engine e(test_support::cell_config(c));
+  Engine e(test_support::cell_config(two_d()));
   const double r_eq = e.config().pairs.intra(0).r_eq;
-  e.add_cell(0);
-  ElementInit init;
-  init.drag = e.config().sce_drag[0];
-  for (double x : {0.0, 5.0 * r_eq, 5.1 * r_eq}) {
-    init.position = {x, 0, 0};
-    e.add_element(init);
-  }
+  add_on_x_axis(e, {0.0, 5.0 * r_eq, 5.1 * r_eq});
   e.compute_forces();
   const Slot copy = e.insert_copy(0, 1e-5);
   e.compute_forces();
