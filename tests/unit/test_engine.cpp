@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "../support/cells.hpp"
@@ -177,8 +178,14 @@ TEST(Engine, VectorExpWithinTwoUlpsOfLibm) {
     }
   }
   EXPECT_LE(worst, 2.0);
-  simd::vd special = simd::broadcast(-1e300);  // far below the range: exactly 0
-  EXPECT_EQ(simd::exp(special)[0], 0.0);
+  // Outside the range (and for non-finite arguments, which a blown-up state can produce before
+  // the guards stop it): the limits of exp, without undefined behaviour under UBSan.
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double x : {-1e300, -inf, -746.0, 1e300, inf, 710.0}) {
+    const double e = simd::exp(simd::broadcast(x))[0];
+    EXPECT_EQ(e, x < 0 ? 0.0 : inf) << x;
+  }
+  EXPECT_TRUE(std::isnan(simd::exp(simd::broadcast(std::nan("")))[0]));
 }
 
 TEST(Rng, NormalsAreIndependentStandardNormals) {

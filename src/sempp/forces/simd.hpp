@@ -1,8 +1,8 @@
 #pragma once
 // Portable SIMD over doubles with GCC vector extensions; exp inlined from xsimd (within 1 ulp of
 // libm, tests/unit/test_engine.cpp), about 5 % faster steps than a call to glibc's libmvec.
-// Lanes are filled by scalar loads: on the development machine (AMD EPYC, AVX-512) the hardware
-// gather instructions made the kernel about 25 % slower.
+// Lanes are filled by transposed vector loads (load_transposed): on the development machine (AMD
+// EPYC, AVX-512) the hardware gather instructions made the kernel about 25 % slower.
 // The width is fixed at compile time, so results do not depend on the thread count.
 #include <cstdint>
 
@@ -29,10 +29,18 @@ using Arch = xsimd::avx2;
 #else
 using Arch = xsimd::sse2;
 #endif
+// xsimd converts round(x / ln 2) to an integer before it selects 0 or inf outside [-745.2, 709.8],
+// which is undefined behaviour for x = -inf, +inf, NaN or |x| > 6e18 (found by fuzz_checkpoint: a
+// state with elements ~1e300 apart). Arguments are clamped to [-746, 710] first (exp is 0 and inf
+// there already) and NaN lanes are returned as NaN.
 inline vd exp(vd x) {
   using Batch = xsimd::batch<double, Arch>;
   using Register = typename Batch::register_type;
-  return (vd)(Register)xsimd::exp(Batch((Register)x));
+  const vd lo = vd{} - 746.0, hi = vd{} + 710.0;
+  vd clamped = x > lo ? x : lo;  // NaN -> lo
+  clamped = clamped < hi ? clamped : hi;
+  const vd e = (vd)(Register)xsimd::exp(Batch((Register)clamped));
+  return x == x ? e : x;
 }
 
 inline vd broadcast(double x) { return vd{} + x; }
