@@ -52,7 +52,7 @@ add_library(sempp_io
 target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLIB nlohmann_json::nlohmann_json)
 
 # Eigen's AVX-512 code trips a false -Wmaybe-uninitialized in GCC 12's intrinsic headers.
-set_source_files_properties(sempp/cell/anatomy.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(sempp/cell/anatomy.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 # PNG snapshots of frames (Cairo).
 add_library(sempp_viz sempp/viz/render.cpp)

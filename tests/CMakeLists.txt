@@ -72,7 +72,7 @@ sempp_test(test_creep unit/test_creep.cpp)
 add_test(NAME cli_creep COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_creep.py
                                 $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_creep PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
-set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # Eigen's AVX-512 code
+set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)  # Eigen's AVX-512 code
 
 # sempp-lammps (SEMPP_LAMMPS=ON): pair_style sem against the native forces on 1 and 2 MPI ranks.
 if(SEMPP_LAMMPS)

@@ -35,6 +35,7 @@ class CellGrid {
   std::uint32_t first(std::size_t b) const { return start_[b]; }
   Vec3 bin_center(std::size_t b) const;
   double bin_width(int axis) const { return width_[axis]; }
+  int bins_along(int axis) const { return n_[axis]; }
 
  private:
   int axis_bin(const Vec3& p, int a) const;

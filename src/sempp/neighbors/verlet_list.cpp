@@ -163,7 +163,10 @@ void VerletList::build_long(const ElementStore& s, const PairTable& pt, const Bo
   CellGrid grid;
   grid.build(build_position_, box, bin, [&](Slot i) { return s.alive(i); });
   int bins = 1;
-  for (int a = 0; a < box.dim; ++a) bins = std::max(bins, static_cast<int>(std::ceil(reach / grid.bin_width(a))));
+  for (int a = 0; a < box.dim; ++a) {  // capped at the axis's bins (every bin), NaN included
+    const double want = std::ceil(reach / grid.bin_width(a));
+    bins = std::max(bins, want < grid.bins_along(a) ? static_cast<int>(want) : grid.bins_along(a));
+  }
   for (Slot a : nuclei) {
     const Vec3 xa = build_position_[a];
     grid.for_each_near(xa, bins, [&](Slot b) {

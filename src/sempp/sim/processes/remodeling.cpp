@@ -115,7 +115,10 @@ class Migration final : public Process {
   std::string save() const override {
     ByteWriter w;
     w.put(clock_.start), w.put(clock_.started), w.put(static_cast<std::uint64_t>(cells_.size()));
-    for (const auto& [c, tr] : cells_) w.put(c), w.put(tr);
+    for (const auto& [c, tr] : cells_) {  // field by field: the struct's padding is indeterminate
+      w.put(c), w.put(tr.events), w.put(std::uint32_t{0});  // (the 4 bytes of padding earlier versions wrote)
+      w.put(tr.origin), w.put(tr.last), w.put(tr.path), w.put(tr.predicted);
+    }
     return std::move(w.bytes());
   }
   void load(std::string_view in) override {
@@ -124,7 +127,9 @@ class Migration final : public Process {
     cells_.clear();
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
       const auto c = r.get<CellId>();
-      cells_[c] = r.get<Track>();
+      Track& tr = cells_[c];
+      tr.events = r.get<std::uint32_t>(), (void)r.get<std::uint32_t>();
+      tr.origin = r.get<Vec3>(), tr.last = r.get<Vec3>(), tr.path = r.get<double>(), tr.predicted = r.get<Vec3>();
     }
   }
 
