@@ -101,6 +101,12 @@ TEST_P(NeighborLists, EqualAllPairsOracleThroughMovesInsertionsRemovals) {
     ASSERT_GT(oracle.size(), 100u);
     ASSERT_EQ(listed_pairs(e), oracle) << "round " << round;
     const auto& list = e.neighbor_list();  // symmetric rows (the kernel's row marking relies on it)
+    for (Slot i = 0; i < e.elements.slots(); ++i) {
+      // The kernel reads whole vectors of up to 8 lanes past a row's end: padding with i itself.
+      ASSERT_EQ(list.stride() % 8, 0u) << "round " << round;
+      ASSERT_LE(list.row_size(i), list.stride());
+      for (std::uint32_t k = list.row_size(i); k < list.stride(); ++k) ASSERT_EQ(list.row(i)[k], i);
+    }
     for (Slot i = 0; i < e.elements.slots(); ++i)
       for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
         const Slot j = list.row(i)[k];

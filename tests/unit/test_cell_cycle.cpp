@@ -124,6 +124,43 @@ TEST(Division, FragmentsJoinTheOtherSide) {
   EXPECT_EQ(side, (std::vector<std::uint8_t>{0, 0, 1, 1, 1}));
 }
 
+TEST(Division, SplitsAlongTheCellAndGiveEachDaughterAtLeastTheMinimumFraction) {
+  // Ten SCEs on a line at x = 0..9, linked to their neighbours (link 1.5). Nuclei a at 0 and b at 8:
+  // each gets five (the tie at 4 stays with a), left as it is. Nuclei at 0 and 2: b's side is
+  // x >= 2 (8 SCEs), a keeps 2; with 0.4, a gets the 4 nearest it.
+  auto split = [](double xa, double xb, double f, const std::vector<Vec3>& x) {
+    std::vector<Vec3> to_a, to_b;
+    for (const Vec3& p : x) to_a.push_back(p - Vec3{xa, 0, 0}), to_b.push_back(p - Vec3{xb, 0, 0});
+    return cell::split_along_cell(to_a, to_b, 1.5, f);
+  };
+  std::vector<Vec3> line;
+  for (int k = 0; k < 10; ++k) line.push_back({static_cast<double>(k), 0, 0});
+  using S = std::vector<std::uint8_t>;
+  EXPECT_EQ(split(0, 8, 0.4, line), (S{0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(split(0, 2, 0.0, line), (S{0, 0, 1, 1, 1, 1, 1, 1, 1, 1}));  // 1 is a tie: stays with a
+  EXPECT_EQ(split(0, 2, 0.4, line), (S{0, 0, 0, 0, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(split(9, 7, 0.4, line), (S{1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));  // mirrored: a is the small side
+  EXPECT_EQ(split(0, 2, 0.5, line), (S{0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  // A U-shaped cell, links 1.2 (no diagonals): left arm x = 0 (y = 0..6), base y = 0 (x = 1..3),
+  // right arm x = 4 (y = 0..6). Nucleus a at the left arm's foot (0, 0), b at the right arm's top
+  // (4, 6). In a straight line the left arm's top (y > 4.33) is nearer b, a piece cut off from b's
+  // side; along the cell it is 6 from a and 16 from b. Along the cell b gets (4, y) for y >= 2
+  // (g = 2y - 2 > 0; y = 1 is a tie and stays with a).
+  std::vector<Vec3> u;
+  for (int y = 0; y <= 6; ++y) u.push_back({0, static_cast<double>(y), 0});
+  for (int x = 1; x <= 3; ++x) u.push_back({static_cast<double>(x), 0, 0});
+  for (int y = 0; y <= 6; ++y) u.push_back({4, static_cast<double>(y), 0});
+  std::vector<Vec3> to_a, to_b;
+  for (const Vec3& p : u) to_a.push_back(p - Vec3{0, 0, 0}), to_b.push_back(p - Vec3{4, 6, 0});
+  EXPECT_EQ(cell::nearer_to_b(to_a, to_b), (S{0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(cell::split_along_cell(to_a, to_b, 1.2, 0.0), (S{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  // The mother's split: nearest nucleus, the cut-off top of the left arm rejoining a: b keeps 5 of
+  // 17. Enough for min_fraction 0.25 (5 >= ceil(4.25)); for 0.4 (7) the split along the cell gives b
+  // the whole right arm.
+  EXPECT_EQ(cell::split_mother(to_a, to_b, 1.2, 0.25), (S{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(cell::split_mother(to_a, to_b, 1.2, 0.4), (S{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1}));
+}
+
 TEST(Division, NearerNucleusAndInheritance) {
   EXPECT_EQ(cell::nearer_to_b({{1, 0, 0}, {3, 0, 0}, {2, 0, 0}}, {{-3, 0, 0}, {-1, 0, 0}, {-2, 0, 0}}),
             (std::vector<std::uint8_t>{0, 1, 0}));  // a tie stays with a
@@ -280,8 +317,9 @@ TEST(Division, ColonyIn2DEveryDivisionIsCleanAndCellsAverageNTo2N) {
   EXPECT_LE(r.average, 2.0 * r.start);
 }
 
-// Validation (label "validation", four seeds): every cell stays within [0.7 N, 2 N]. Known to fail
-// (issue 7): seed 1 reaches 0.66 N after a 0.54 split at 8 cells; seeds 2-4 stay at 0.84-0.88 N.
+// Validation (label "validation", four seeds): every cell stays within [0.7 N, 2 N]. By nearest
+// nucleus alone (min_daughter_fraction = 0) seed 1 reached 0.66 N after a 0.54 split at 8 cells;
+// measured with the default 0.4: smallest cells 0.76, 0.87, 0.84, 0.88 N (seeds 1-4).
 TEST(ColonySize, ElementsPerCellStayWithin07NAnd2N) {
   for (int seed : {1, 2, 3, 4}) {
     const SizeRecord r = colony_2d_sizes(seed);

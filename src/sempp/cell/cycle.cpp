@@ -1,5 +1,8 @@
 #include "sempp/cell/cycle.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -43,6 +46,76 @@ std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::
   std::vector<std::uint8_t> out(to_a.size());
   for (std::size_t k = 0; k < to_a.size(); ++k) out[k] = norm2(to_b[k]) < norm2(to_a[k]) ? 1 : 0;
   return out;
+}
+
+namespace {
+// Shortest path lengths from a nucleus at -to[k] relative to SCE k, through the SCE nearest it and
+// then links shorter than `link` (Dijkstra on the dense link graph; n is one cell's SCEs). One
+// root, so that the SCEs on a shortest path all lie on its side. Infinite where no path reaches.
+std::vector<double> path_lengths(const std::vector<Vec3>& to, double link) {
+  const std::size_t n = to.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> d(n, inf);
+  if (n == 0) return d;
+  std::size_t root = 0;  // the SCE nearest the nucleus (the first of equals)
+  for (std::size_t k = 1; k < n; ++k)
+    if (norm2(to[k]) < norm2(to[root])) root = k;
+  d[root] = norm(to[root]);
+  std::vector<std::uint8_t> done(n, 0);
+  for (;;) {
+    std::size_t u = n;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!done[k] && d[k] < inf && (u == n || d[k] < d[u])) u = k;
+    if (u == n) return d;
+    done[u] = 1;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double step = norm(to[k] - to[u]);  // positions relative to the same nucleus
+      if (!done[k] && step < link) d[k] = std::min(d[k], d[u] + step);
+    }
+  }
+}
+}  // namespace
+
+std::vector<std::uint8_t> split_along_cell(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
+                                           double min_fraction) {
+  const std::size_t n = to_a.size();
+  const std::vector<double> da = path_lengths(to_a, link), db = path_lengths(to_b, link);
+  std::vector<double> g(n);
+  for (std::size_t k = 0; k < n; ++k)
+    g[k] = std::isfinite(da[k]) && std::isfinite(db[k]) ? da[k] - db[k] : norm(to_a[k]) - norm(to_b[k]);
+  std::vector<std::uint8_t> side(n);
+  for (std::size_t k = 0; k < n; ++k) side[k] = g[k] > 0.0 ? 1 : 0;
+  const auto least = static_cast<std::size_t>(std::ceil(min_fraction * static_cast<double>(n)));
+  const auto on_b = static_cast<std::size_t>(std::count(side.begin(), side.end(), std::uint8_t{1}));
+  if (on_b >= least && n - on_b >= least) return side;
+  const bool b_small = on_b < least;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  // By g, then by path length to the small side's nucleus: every prefix stays connected (an SCE's
+  // predecessor towards that nucleus has g no further from it and a shorter path).
+  const std::vector<double>& near = b_small ? db : da;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    const double gx = b_small ? -g[x] : g[x], gy = b_small ? -g[y] : g[y];
+    return gx != gy ? gx < gy : near[x] < near[y];
+  });
+  std::fill(side.begin(), side.end(), static_cast<std::uint8_t>(b_small ? 0 : 1));
+  for (std::size_t k = 0; k < least; ++k) side[order[k]] = b_small ? 1 : 0;
+  return side;
+}
+
+std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
+                                       double min_fraction) {
+  const auto least = static_cast<std::size_t>(std::ceil(min_fraction * static_cast<double>(to_a.size())));
+  auto even_enough = [&](const std::vector<std::uint8_t>& side) {
+    const auto on_b = static_cast<std::size_t>(std::count(side.begin(), side.end(), std::uint8_t{1}));
+    return on_b >= least && side.size() - on_b >= least;
+  };
+  std::vector<std::uint8_t> side = nearer_to_b(to_a, to_b);
+  join_fragments(to_a, side, link);
+  if (even_enough(side)) return side;
+  side = split_along_cell(to_a, to_b, link, min_fraction);
+  join_fragments(to_a, side, link);  // (only for SCEs no path reaches)
+  return side;
 }
 
 void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link) {

@@ -44,6 +44,23 @@ double draw_duration(const CyclePhase& p, const rng::Key& key);
 // (distances as given: minimum-image vectors to a and to b), else 0.
 std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b);
 
+// Division (M2) along the cell: each SCE goes to the nucleus it is nearer to along paths through
+// the mother's SCEs (steps between SCEs within `link`; a path from nucleus x starts at the SCE
+// nearest x, at its straight distance): 1 for b, 0 for a. With g = d_a - d_b, both sides
+// {g > t} and {g <= t} are connected for any t (an SCE's predecessor towards b has g at least as
+// large). t = 0 unless one side would hold fewer than ceil(min_fraction n) of the n SCEs; then
+// that side gets exactly that many, those of largest g for b (smallest for a), ties to the shorter
+// path from its nucleus (so it stays connected). SCEs no path reaches use straight distances.
+// min_fraction in [0, 0.5]. Positions: minimum-image vectors to a and to b.
+std::vector<std::uint8_t> split_along_cell(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
+                                           double min_fraction);
+
+// The split of a dividing mother's SCEs: by nearer nucleus (the paper) with join_fragments, unless
+// a side then holds fewer than ceil(min_fraction n); then split_along_cell (with join_fragments
+// for any SCE no path reaches).
+std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
+                                       double min_fraction);
+
 // Makes both sides of a split connected where it can: a piece of a side (elements linked within
 // `link`) that is not the side's largest and touches the other side joins it, the smallest piece
 // first, until none is left. Positions relative to any common point.

@@ -64,6 +64,7 @@ class CellCycle final : public Process {
         centre_fraction_(config_number(c, "growth_centre_fraction", 1.0)),
         spindle_(config_number(c, "spindle_force", 100.0)),
         centering_(config_number(c, "centering_force", 100.0)),
+        min_daughter_(config_number(c, "min_daughter_fraction", 0.4)),
         to_type_(std::get<std::string>(c.at("growth_target")) == "type") {
     if (model_.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
   }
@@ -172,10 +173,13 @@ class CellCycle final : public Process {
                                                       // the daughter (0: no spindle to drive)
     Vec3 spindle_axis{};            // drawn at M1 start: the poles' axis while they coincide
     CellId daughter = 0;            // cytokinesis: the cell split off
+    std::uint32_t unused0 = 0;      // explicit padding: a checkpoint holds the bytes of a Timer
     double born = 0.0;              // start of the division that made the cell (founders: cycle start)
     std::uint32_t generation = 0;
+    std::uint32_t unused1 = 0;
     Vec3 axis{};                    // unit vector from the mother's nucleus to the daughter's
   };
+  static_assert(sizeof(Timer) == 120, "Timer has implicit padding (indeterminate bytes in checkpoints)");
 
   static double grow_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.insertions); }
 
@@ -345,10 +349,11 @@ class CellCycle final : public Process {
     ramp_sces(e, c, swelling_, tr.duration);
   }
 
-  // M2: every SCE goes with its nearer nucleus; the second nucleus's side becomes the daughter.
-  // Pieces of a side cut off from the rest of it (a bent cell in a crowd) go to the other side,
-  // so both daughters are connected (elements linked within 1.5 r_eq, times the pair factor
-  // phi_s^2 of the swollen cell).
+  // M2: every SCE goes with its nearer nucleus, pieces of a side cut off from the rest of it going
+  // to the other side; where that leaves a daughter fewer than min_daughter_fraction of the SCEs
+  // (a bent cell in a crowd), the split is made along the cell instead (cell::split_mother). The
+  // second nucleus's side becomes the daughter. Elements are linked within 1.5 r_eq, times the pair
+  // factor phi_s^2 of the swollen cell.
   void divide(Simulation& sim, CellId c, Timer& tr) {
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
@@ -365,8 +370,8 @@ class CellCycle final : public Process {
       to_a.push_back(box.minimum_image(s.position[i] - s.position[a]));
       to_b.push_back(box.minimum_image(s.position[i] - s.position[b]));
     }
-    auto side = cell::nearer_to_b(to_a, to_b);
-    cell::join_fragments(to_a, side, 1.5 * swelling_ * swelling_ * sim.scaled()[e.cells[c].type].r_eq);
+    const double link = 1.5 * swelling_ * swelling_ * sim.scaled()[e.cells[c].type].r_eq;
+    const auto side = cell::split_mother(to_a, to_b, link, min_daughter_);
     e.move_to_cell(b, d);
     for (std::size_t k = 0; k < sces.size(); ++k)
       if (side[k]) e.move_to_cell(sces[k], d);
@@ -395,7 +400,7 @@ class CellCycle final : public Process {
 
   cell::CycleModel model_;
   std::vector<bool> types_;
-  double swelling_, centre_fraction_, spindle_, centering_;
+  double swelling_, centre_fraction_, spindle_, centering_, min_daughter_;
   bool to_type_;
   std::vector<std::uint32_t> reference_;  // growth_target = type: SCEs per cell of each type at the cycle's start
   std::map<CellId, Timer> timers_;
@@ -411,7 +416,8 @@ ProcessInfo cell_cycle_process_info() {
              "(default G0 -> I -> M1 -> M2 -> G0), each phase lasting a time drawn from N(mean, sd^2) truncated to "
              "> 0 per cell and phase. grow (I) duplicates random SCEs every T_I/N0 until the count doubles; "
              "mitosis (M1) replaces the nucleus by two ramping up and swells the SCEs to phi_s; cytokinesis (M2) "
-             "splits the cell by nearest nucleus (the daughter gets a new id) and reverts the swelling. Needs a "
+             "splits the cell by nearest nucleus (the daughter gets a new id; at least min_daughter_fraction of the "
+             "SCEs each) and reverts the swelling. Needs a "
              "nucleus in every cycling cell (the nucleus process, in an earlier stage).";
   auto strings = [](std::string name, std::vector<std::string> def, std::string doc, std::vector<std::string> choices = {}) {
     KeySpec k = key_spec(std::move(name), ValueKind::Strings, "", std::move(doc));
@@ -439,6 +445,11 @@ ProcessInfo cell_cycle_process_info() {
                                "f_c, outside M1 and M2: a spring of f_c u0/r_eq per R_nuc holds the nucleus at the "
                                "cell centroid (docs/model.md); 0: none");
   centering.default_value = 100.0, centering.min = 0.0;
+  KeySpec min_daughter = key_spec("min_daughter_fraction", ValueKind::Number, "",
+                                  "cytokinesis: where nearest nucleus leaves a daughter less than this fraction of the "
+                                  "mother's SCEs, the mother is split along the cell, each daughter getting at least "
+                                  "that (docs/model.md); 0: the paper's nearest nucleus alone");
+  min_daughter.default_value = 0.4, min_daughter.min = 0.0, min_daughter.max = 0.5;
   KeySpec target = key_spec("growth_target", ValueKind::String, "",
                             "grow: double = until the SCE count has doubled (the paper); type = until twice the SCEs "
                             "the type's cells began the cycle with (size regulation)");
@@ -450,7 +461,7 @@ ProcessInfo cell_cycle_process_info() {
                numbers("mean", {40.0, 60.0, 20.0, 10.0}, "mean duration of each phase"),
                numbers("sd", {8.0, 6.0, 2.0, 1.0}, "standard deviation of each phase's duration"),
                strings("next", {"I", "M1", "M2", "G0"}, "the phase that follows each phase"),
-               start, swelling, centre, target, spindle, centering, types};
+               start, swelling, centre, target, spindle, centering, min_daughter, types};
   info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
     return std::make_unique<CellCycle>(c, sim);
   };
