@@ -141,6 +141,16 @@ TEST(Division, SplitsAlongTheCellAndGiveEachDaughterAtLeastTheMinimumFraction) {
   EXPECT_EQ(split(0, 2, 0.4, line), (S{0, 0, 0, 0, 1, 1, 1, 1, 1, 1}));
   EXPECT_EQ(split(9, 7, 0.4, line), (S{1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));  // mirrored: a is the small side
   EXPECT_EQ(split(0, 2, 0.5, line), (S{0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  // The line and a piece apart from it at x = -22..-20 (no path reaches it; nearer a in a straight
+  // line): 13 SCEs, a needs ceil(0.4 * 13) = 6 and has the piece's 3, so it takes 3 of the line.
+  std::vector<Vec3> with_piece = line;
+  for (int k = 20; k <= 22; ++k) with_piece.push_back({-static_cast<double>(k), 0, 0});
+  EXPECT_EQ(split(0, 2, 0.4, with_piece), (S{0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0}));
+  // A piece apart that straddles the nuclei's bisector (x = 2..6 at y = 30, nuclei at 0 and 9) goes
+  // whole to a, nearer its centroid (x = 4); b, left with 5 of 15, takes 6 (x >= 4) of the line.
+  std::vector<Vec3> straddling = line;
+  for (int k = 2; k <= 6; ++k) straddling.push_back({static_cast<double>(k), 30, 0});
+  EXPECT_EQ(split(0, 9, 0.4, straddling), (S{0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0}));
   // A U-shaped cell, links 1.2 (no diagonals): left arm x = 0 (y = 0..6), base y = 0 (x = 1..3),
   // right arm x = 4 (y = 0..6). Nucleus a at the left arm's foot (0, 0), b at the right arm's top
   // (4, 6). In a straight line the left arm's top (y > 4.33) is nearer b, a piece cut off from b's

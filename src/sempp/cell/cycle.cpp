@@ -80,42 +80,69 @@ std::vector<std::uint8_t> split_along_cell(const std::vector<Vec3>& to_a, const 
                                            double min_fraction) {
   const std::size_t n = to_a.size();
   const std::vector<double> da = path_lengths(to_a, link), db = path_lengths(to_b, link);
+  // g = d_a - d_b (-inf: reached from a only, +inf: from b only); SCEs neither path reaches (in
+  // pieces of the mother apart from both nuclei) take no part in the balancing: the smaller side's
+  // reached SCEs are one connected piece, and with the pieces apart on its side it holds exactly
+  // ceil(min_fraction n).
   std::vector<double> g(n);
-  for (std::size_t k = 0; k < n; ++k)
-    g[k] = std::isfinite(da[k]) && std::isfinite(db[k]) ? da[k] - db[k] : norm(to_a[k]) - norm(to_b[k]);
+  std::vector<std::size_t> reached, apart;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (std::isfinite(da[k]) || std::isfinite(db[k])) {
+      g[k] = da[k] - db[k];  // (never inf - inf here)
+      reached.push_back(k);
+    } else {
+      apart.push_back(k);
+    }
+  }
   std::vector<std::uint8_t> side(n);
-  for (std::size_t k = 0; k < n; ++k) side[k] = g[k] > 0.0 ? 1 : 0;
+  for (std::size_t k : reached) side[k] = g[k] > 0.0 ? 1 : 0;
+  // Each piece apart goes whole to the nucleus nearer its centroid (a piece split between the
+  // sides would be cut again by join_fragments).
+  std::vector<std::size_t> piece(apart.size());
+  std::iota(piece.begin(), piece.end(), 0);
+  auto find = [&](std::size_t x) {
+    while (piece[x] != x) x = piece[x] = piece[piece[x]];
+    return x;
+  };
+  for (std::size_t p = 0; p < apart.size(); ++p)
+    for (std::size_t q = p + 1; q < apart.size(); ++q)
+      if (norm2(to_a[apart[p]] - to_a[apart[q]]) < link * link) piece[find(p)] = find(q);
+  std::vector<Vec3> sum_a(apart.size()), sum_b(apart.size());
+  for (std::size_t p = 0; p < apart.size(); ++p) sum_a[find(p)] += to_a[apart[p]], sum_b[find(p)] += to_b[apart[p]];
+  for (std::size_t p = 0; p < apart.size(); ++p) side[apart[p]] = norm2(sum_b[find(p)]) < norm2(sum_a[find(p)]) ? 1 : 0;
   const auto least = static_cast<std::size_t>(std::ceil(min_fraction * static_cast<double>(n)));
   const auto on_b = static_cast<std::size_t>(std::count(side.begin(), side.end(), std::uint8_t{1}));
   if (on_b >= least && n - on_b >= least) return side;
   const bool b_small = on_b < least;
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
   // By g, then by path length to the small side's nucleus: every prefix stays connected (an SCE's
   // predecessor towards that nucleus has g no further from it and a shorter path).
   const std::vector<double>& near = b_small ? db : da;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+  std::stable_sort(reached.begin(), reached.end(), [&](std::size_t x, std::size_t y) {
     const double gx = b_small ? -g[x] : g[x], gy = b_small ? -g[y] : g[y];
     return gx != gy ? gx < gy : near[x] < near[y];
   });
-  std::fill(side.begin(), side.end(), static_cast<std::uint8_t>(b_small ? 0 : 1));
-  for (std::size_t k = 0; k < least; ++k) side[order[k]] = b_small ? 1 : 0;
+  // The small side: exactly `least`, counting the unreached SCEs already on it.
+  const std::uint8_t small = b_small ? 1 : 0;
+  std::size_t pick = least;
+  for (std::size_t k : apart)
+    if (side[k] == small && pick > 0) --pick;
+  for (std::size_t r = 0; r < reached.size(); ++r) side[reached[r]] = r < pick ? small : static_cast<std::uint8_t>(1 - small);
   return side;
 }
 
 std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
                                        double min_fraction) {
   const auto least = static_cast<std::size_t>(std::ceil(min_fraction * static_cast<double>(to_a.size())));
-  auto even_enough = [&](const std::vector<std::uint8_t>& side) {
+  auto smaller = [](const std::vector<std::uint8_t>& side) {
     const auto on_b = static_cast<std::size_t>(std::count(side.begin(), side.end(), std::uint8_t{1}));
-    return on_b >= least && side.size() - on_b >= least;
+    return std::min(on_b, side.size() - on_b);
   };
-  std::vector<std::uint8_t> side = nearer_to_b(to_a, to_b);
-  join_fragments(to_a, side, link);
-  if (even_enough(side)) return side;
-  side = split_along_cell(to_a, to_b, link, min_fraction);
-  join_fragments(to_a, side, link);  // (only for SCEs no path reaches)
-  return side;
+  std::vector<std::uint8_t> nearest = nearer_to_b(to_a, to_b);
+  join_fragments(to_a, nearest, link);
+  if (smaller(nearest) >= least) return nearest;
+  std::vector<std::uint8_t> along = split_along_cell(to_a, to_b, link, min_fraction);
+  join_fragments(to_a, along, link);  // (joins fragments of the larger side at ties in g)
+  return smaller(along) >= smaller(nearest) ? along : nearest;
 }
 
 void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link) {

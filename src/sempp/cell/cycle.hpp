@@ -50,14 +50,15 @@ std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::
 // {g > t} and {g <= t} are connected for any t (an SCE's predecessor towards b has g at least as
 // large). t = 0 unless one side would hold fewer than ceil(min_fraction n) of the n SCEs; then
 // that side gets exactly that many, those of largest g for b (smallest for a), ties to the shorter
-// path from its nucleus (so it stays connected). SCEs no path reaches use straight distances.
+// path from its nucleus (so it stays connected). A piece of the mother no path reaches goes whole
+// to the nucleus nearer its centroid; the balancing counts those on the small side.
 // min_fraction in [0, 0.5]. Positions: minimum-image vectors to a and to b.
 std::vector<std::uint8_t> split_along_cell(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
                                            double min_fraction);
 
 // The split of a dividing mother's SCEs: by nearer nucleus (the paper) with join_fragments, unless
-// a side then holds fewer than ceil(min_fraction n); then split_along_cell (with join_fragments
-// for any SCE no path reaches).
+// a side then holds fewer than ceil(min_fraction n); then split_along_cell with join_fragments, or
+// the first if that left its smaller side larger.
 std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
                                        double min_fraction);
 
