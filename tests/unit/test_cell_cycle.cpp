@@ -122,6 +122,15 @@ TEST(Division, FragmentsJoinTheOtherSide) {
   std::vector<std::uint8_t> side{0, 0, 0, 1, 1};
   cell::join_fragments(x, side, 1.5);
   EXPECT_EQ(side, (std::vector<std::uint8_t>{0, 0, 1, 1, 1}));
+  // Side 1: a lone element at 0 touching side 0 (1, 2) and a larger piece apart (10..13). By size
+  // the lone element is the fragment; anchored at it (the SCE nearest side 1's nucleus), it stays.
+  const std::vector<Vec3> y{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {10, 0, 0}, {11, 0, 0}, {12, 0, 0}, {13, 0, 0}};
+  const std::vector<std::uint8_t> split{1, 0, 0, 1, 1, 1, 1};
+  std::vector<std::uint8_t> by_size = split, anchored = split;
+  cell::join_fragments(y, by_size, 1.5);
+  cell::join_fragments(y, anchored, 1.5, {1, 0});
+  EXPECT_EQ(by_size, (std::vector<std::uint8_t>{0, 0, 0, 1, 1, 1, 1}));
+  EXPECT_EQ(anchored, split);
 }
 
 TEST(Division, SplitsAlongTheCellAndGiveEachDaughterAtLeastTheMinimumFraction) {

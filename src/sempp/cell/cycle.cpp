@@ -1,6 +1,7 @@
 #include "sempp/cell/cycle.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -137,15 +138,22 @@ std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std:
     const auto on_b = static_cast<std::size_t>(std::count(side.begin(), side.end(), std::uint8_t{1}));
     return std::min(on_b, side.size() - on_b);
   };
+  // Each daughter keeps the piece around its own nucleus (not a larger piece apart from it).
+  std::array<std::size_t, 2> anchor{0, 0};
+  for (std::size_t k = 1; k < to_a.size(); ++k) {
+    if (norm2(to_a[k]) < norm2(to_a[anchor[0]])) anchor[0] = k;
+    if (norm2(to_b[k]) < norm2(to_b[anchor[1]])) anchor[1] = k;
+  }
   std::vector<std::uint8_t> nearest = nearer_to_b(to_a, to_b);
-  join_fragments(to_a, nearest, link);
+  join_fragments(to_a, nearest, link, anchor);
   if (smaller(nearest) >= least) return nearest;
   std::vector<std::uint8_t> along = split_along_cell(to_a, to_b, link, min_fraction);
-  join_fragments(to_a, along, link);  // (joins fragments of the larger side at ties in g)
+  join_fragments(to_a, along, link, anchor);  // (fragments of the larger side at ties in g)
   return smaller(along) >= smaller(nearest) ? along : nearest;
 }
 
-void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link) {
+void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link,
+                    std::array<std::size_t, 2> keep) {
   const std::size_t n = position.size();
   auto linked = [&](std::size_t a, std::size_t b) { return norm2(position[a] - position[b]) < link * link; };
   // One piece at a time, the smallest first: moving it may join two pieces of the other side.
@@ -161,9 +169,11 @@ void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>
         if (side[a] == side[b] && linked(a, b)) root[find(a)] = find(b);
     std::vector<std::size_t> size(n, 0);
     for (std::size_t a = 0; a < n; ++a) ++size[find(a)];
-    std::size_t largest[2] = {n, n};
+    std::size_t largest[2] = {n, n};  // each side's main piece
     for (std::size_t a = 0; a < n; ++a)
       if (find(a) == a && (largest[side[a]] == n || size[a] > size[largest[side[a]]])) largest[side[a]] = a;
+    for (std::uint8_t x = 0; x < 2; ++x)
+      if (keep[x] < n && side[keep[x]] == x) largest[x] = find(keep[x]);
     // The smallest piece that is not its side's largest and touches the other side.
     std::size_t pick = n;
     for (std::size_t a = 0; a < n; ++a) {

@@ -2,6 +2,7 @@
 // The cell cycle (Milde et al. 2014, Sec. 4.3) as data: phases, what each does, how long it lasts
 // and which follows, plus the pure rules of division. The process (sim/processes/cell_cycle.cpp)
 // applies them.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,7 +51,8 @@ std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::
 // {g > t} and {g <= t} are connected for any t (an SCE's predecessor towards b has g at least as
 // large). t = 0 unless one side would hold fewer than ceil(min_fraction n) of the n SCEs; then
 // that side gets exactly that many, those of largest g for b (smallest for a), ties to the shorter
-// path from its nucleus (so it stays connected). A piece of the mother no path reaches goes whole
+// path from its nucleus (so it stays connected; the other side may then have pieces at the tie,
+// which join_fragments gives back). A piece of the mother no path reaches goes whole
 // to the nucleus nearer its centroid; the balancing counts those on the small side.
 // min_fraction in [0, 0.5]. Positions: minimum-image vectors to a and to b.
 std::vector<std::uint8_t> split_along_cell(const std::vector<Vec3>& to_a, const std::vector<Vec3>& to_b, double link,
@@ -63,9 +65,12 @@ std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std:
                                        double min_fraction);
 
 // Makes both sides of a split connected where it can: a piece of a side (elements linked within
-// `link`) that is not the side's largest and touches the other side joins it, the smallest piece
-// first, until none is left. Positions relative to any common point.
-void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link);
+// `link`) that is not the side's main piece and touches the other side joins it, the smallest piece
+// first, until none is left. A side's main piece is the one holding its anchor (keep[side], the
+// SCE nearest that side's nucleus, when it is on that side), else its largest. Positions relative
+// to any common point.
+void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link,
+                    std::array<std::size_t, 2> keep = {SIZE_MAX, SIZE_MAX});
 
 // What a daughter inherits from its mother at cytokinesis, declared in one place:
 //   type       the mother's (the daughter is the same kind of cell)

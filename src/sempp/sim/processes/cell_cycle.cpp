@@ -416,8 +416,8 @@ ProcessInfo cell_cycle_process_info() {
              "(default G0 -> I -> M1 -> M2 -> G0), each phase lasting a time drawn from N(mean, sd^2) truncated to "
              "> 0 per cell and phase. grow (I) duplicates random SCEs every T_I/N0 until the count doubles; "
              "mitosis (M1) replaces the nucleus by two ramping up and swells the SCEs to phi_s; cytokinesis (M2) "
-             "splits the cell by nearest nucleus (the daughter gets a new id; at least min_daughter_fraction of the "
-             "SCEs each) and reverts the swelling. Needs a "
+             "splits the cell by nearest nucleus (the daughter gets a new id; along the cell where that leaves a "
+             "daughter under min_daughter_fraction of the SCEs) and reverts the swelling. Needs a "
              "nucleus in every cycling cell (the nucleus process, in an earlier stage).";
   auto strings = [](std::string name, std::vector<std::string> def, std::string doc, std::vector<std::string> choices = {}) {
     KeySpec k = key_spec(std::move(name), ValueKind::Strings, "", std::move(doc));
