@@ -1,8 +1,8 @@
 #include "sempp/cell/cycle.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -50,6 +50,31 @@ std::vector<std::uint8_t> nearer_to_b(const std::vector<Vec3>& to_a, const std::
 }
 
 namespace {
+// The SCE nearest the point the vectors `to` are measured from (the first of equals).
+std::size_t nearest_to(const std::vector<Vec3>& to) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < to.size(); ++k)
+    if (norm2(to[k]) < norm2(to[best])) best = k;
+  return best;
+}
+
+// Pieces of n elements joined where linked(a, b) (union-find over all pairs): label[k] is the
+// representative of k's piece.
+template <class Linked>
+std::vector<std::size_t> piece_labels(std::size_t n, Linked linked) {
+  std::vector<std::size_t> root(n);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](std::size_t a) {
+    while (root[a] != a) a = root[a] = root[root[a]];
+    return a;
+  };
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      if (linked(a, b)) root[find(a)] = find(b);
+  for (std::size_t a = 0; a < n; ++a) root[a] = find(a);
+  return root;
+}
+
 // Shortest path lengths from a nucleus at -to[k] relative to SCE k, through the SCE nearest it and
 // then links shorter than `link` (Dijkstra on the dense link graph; n is one cell's SCEs). One
 // root, so that the SCEs on a shortest path all lie on its side. Infinite where no path reaches.
@@ -58,9 +83,7 @@ std::vector<double> path_lengths(const std::vector<Vec3>& to, double link) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> d(n, inf);
   if (n == 0) return d;
-  std::size_t root = 0;  // the SCE nearest the nucleus (the first of equals)
-  for (std::size_t k = 1; k < n; ++k)
-    if (norm2(to[k]) < norm2(to[root])) root = k;
+  const std::size_t root = nearest_to(to);
   d[root] = norm(to[root]);
   std::vector<std::uint8_t> done(n, 0);
   for (;;) {
@@ -99,18 +122,12 @@ std::vector<std::uint8_t> split_along_cell(const std::vector<Vec3>& to_a, const 
   for (std::size_t k : reached) side[k] = g[k] > 0.0 ? 1 : 0;
   // Each piece apart goes whole to the nucleus nearer its centroid (a piece split between the
   // sides would be cut again by join_fragments).
-  std::vector<std::size_t> piece(apart.size());
-  std::iota(piece.begin(), piece.end(), 0);
-  auto find = [&](std::size_t x) {
-    while (piece[x] != x) x = piece[x] = piece[piece[x]];
-    return x;
-  };
-  for (std::size_t p = 0; p < apart.size(); ++p)
-    for (std::size_t q = p + 1; q < apart.size(); ++q)
-      if (norm2(to_a[apart[p]] - to_a[apart[q]]) < link * link) piece[find(p)] = find(q);
+  const std::vector<std::size_t> piece = piece_labels(apart.size(), [&](std::size_t p, std::size_t q) {
+    return norm2(to_a[apart[p]] - to_a[apart[q]]) < link * link;
+  });
   std::vector<Vec3> sum_a(apart.size()), sum_b(apart.size());
-  for (std::size_t p = 0; p < apart.size(); ++p) sum_a[find(p)] += to_a[apart[p]], sum_b[find(p)] += to_b[apart[p]];
-  for (std::size_t p = 0; p < apart.size(); ++p) side[apart[p]] = norm2(sum_b[find(p)]) < norm2(sum_a[find(p)]) ? 1 : 0;
+  for (std::size_t p = 0; p < apart.size(); ++p) sum_a[piece[p]] += to_a[apart[p]], sum_b[piece[p]] += to_b[apart[p]];
+  for (std::size_t p = 0; p < apart.size(); ++p) side[apart[p]] = norm2(sum_b[piece[p]]) < norm2(sum_a[piece[p]]) ? 1 : 0;
   const auto least = static_cast<std::size_t>(std::ceil(min_fraction * static_cast<double>(n)));
   const auto on_b = static_cast<std::size_t>(std::count(side.begin(), side.end(), std::uint8_t{1}));
   if (on_b >= least && n - on_b >= least) return side;
@@ -139,11 +156,7 @@ std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std:
     return std::min(on_b, side.size() - on_b);
   };
   // Each daughter keeps the piece around its own nucleus (not a larger piece apart from it).
-  std::array<std::size_t, 2> anchor{0, 0};
-  for (std::size_t k = 1; k < to_a.size(); ++k) {
-    if (norm2(to_a[k]) < norm2(to_a[anchor[0]])) anchor[0] = k;
-    if (norm2(to_b[k]) < norm2(to_b[anchor[1]])) anchor[1] = k;
-  }
+  const std::array<std::size_t, 2> anchor{nearest_to(to_a), nearest_to(to_b)};
   std::vector<std::uint8_t> nearest = nearer_to_b(to_a, to_b);
   join_fragments(to_a, nearest, link, anchor);
   if (smaller(nearest) >= least) return nearest;
@@ -158,27 +171,20 @@ void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>
   auto linked = [&](std::size_t a, std::size_t b) { return norm2(position[a] - position[b]) < link * link; };
   // One piece at a time, the smallest first: moving it may join two pieces of the other side.
   for (std::size_t round = 0; round < n; ++round) {
-    std::vector<std::size_t> root(n);
-    std::iota(root.begin(), root.end(), 0);
-    auto find = [&](std::size_t a) {
-      while (root[a] != a) a = root[a] = root[root[a]];
-      return a;
-    };
-    for (std::size_t a = 0; a < n; ++a)
-      for (std::size_t b = a + 1; b < n; ++b)
-        if (side[a] == side[b] && linked(a, b)) root[find(a)] = find(b);
+    const std::vector<std::size_t> root =
+        piece_labels(n, [&](std::size_t a, std::size_t b) { return side[a] == side[b] && linked(a, b); });
     std::vector<std::size_t> size(n, 0);
-    for (std::size_t a = 0; a < n; ++a) ++size[find(a)];
-    std::size_t largest[2] = {n, n};  // each side's main piece
+    for (std::size_t a = 0; a < n; ++a) ++size[root[a]];
+    std::size_t main_piece[2] = {n, n};  // each side's main piece: its anchor's, else its largest
     for (std::size_t a = 0; a < n; ++a)
-      if (find(a) == a && (largest[side[a]] == n || size[a] > size[largest[side[a]]])) largest[side[a]] = a;
+      if (root[a] == a && (main_piece[side[a]] == n || size[a] > size[main_piece[side[a]]])) main_piece[side[a]] = a;
     for (std::uint8_t x = 0; x < 2; ++x)
-      if (keep[x] < n && side[keep[x]] == x) largest[x] = find(keep[x]);
-    // The smallest piece that is not its side's largest and touches the other side.
+      if (keep[x] < n && side[keep[x]] == x) main_piece[x] = root[keep[x]];
+    // The smallest piece that is not its side's main piece and touches the other side.
     std::size_t pick = n;
     for (std::size_t a = 0; a < n; ++a) {
-      const std::size_t r = find(a);
-      if (r == largest[side[a]] || (pick != n && size[r] >= size[pick])) continue;
+      const std::size_t r = root[a];
+      if (r == main_piece[side[a]] || (pick != n && size[r] >= size[pick])) continue;
       for (std::size_t b = 0; b < n; ++b)
         if (side[b] != side[a] && linked(a, b)) {
           pick = r;
@@ -188,7 +194,7 @@ void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>
     if (pick == n) return;
     const std::uint8_t from = side[pick];
     for (std::size_t a = 0; a < n; ++a)
-      if (side[a] == from && find(a) == pick) side[a] = 1 - from;
+      if (side[a] == from && root[a] == pick) side[a] = 1 - from;
   }
 }
 
