@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_engine bench_engine.cpp)
-target_link_libraries(bench_engine PRIVATE sempp benchmark::benchmark)
+target_link_libraries(bench_engine PRIVATE sempp_io benchmark::benchmark)
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE sempp_viz benchmark::benchmark)
 add_executable(profile_step profile_step.cpp)

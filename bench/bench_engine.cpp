@@ -4,12 +4,12 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <fstream>
 #include <string>
 #include <utility>
 
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/integrate/rng.hpp"
+#include "sempp/io/files.hpp"
 #include "workloads.hpp"
 
 namespace {
@@ -102,13 +102,6 @@ void run_rebuild(benchmark::State& state) {
 }
 
 // Peak resident memory of this process (bytes), from /proc/self/status.
-double peak_rss_bytes() {
-  std::ifstream in("/proc/self/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // kB
-  return 0.0;
-}
-
 // Cost per element-step against size (Cells1000, one thread) and, in its own process (filter
 // '^Memory'), the peak memory of a 10^7-element system with its lists.
 void run_scaling(benchmark::State& state) {
@@ -119,7 +112,7 @@ void run_scaling(benchmark::State& state) {
   state.counters["ns_per_element_step"] =
       benchmark::Counter(element_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["list_bytes_per_element"] = static_cast<double>(e->neighbor_list().bytes()) / n;
-  state.counters["peak_rss_bytes_per_element"] = peak_rss_bytes() / n;
+  state.counters["peak_rss_bytes_per_element"] = static_cast<double>(sempp::io::process_memory().peak) / n;
 }
 
 void BM_OneCell(benchmark::State& state) { run_workload(state, false); }

@@ -13,12 +13,17 @@ the same step. Checked:
   table offsets and the frame list, checksum), and so are observables.csv and cells.csv up to it
   and every frame it lists;
 - memory per element stays flat: at every checkpoint the resident set of the running sempp
-  (VmRSS), less its fixed part (VmRSS of the uninterrupted run at its first checkpoint, when the
-  colony is one cell of about 100 elements), per live element. For each run (the killed one across
-  its processes, and the uninterrupted one) the median over the last 10 % of its wall time must be
-  at most 5 % above the median over its warm-up window (20-30 % of its wall time), and the colony
-  must have grown in between. Judged when SEMPP_SOAK_MINUTES >= 5 (shorter runs hold too few
-  elements for a per-element figure); otherwise, or with SEMPP_SOAK_MEMORY=report, only reported.
+  (VmRSS, from the row of performance.csv that sempp writes just before the checkpoint) less the
+  bytes its neighbour lists hold (same row) less the fixed part (that difference in the
+  uninterrupted run at its first checkpoint, when the colony is one cell of about 100 elements),
+  per live element. For each run (the killed one across its processes, and the uninterrupted one)
+  the median over the last 10 % of its wall time must be at most 5 % above the median over its
+  warm-up window (20-30 % of its wall time), and the colony must have grown in between. Judged
+  when SEMPP_SOAK_MINUTES >= 5 (shorter runs hold too few elements for a per-element figure);
+  otherwise, or with SEMPP_SOAK_MEMORY=report, only reported. The lists are counted apart because
+  their rows have one stride for all elements, set by the longest row, which grows as the colony's
+  centre compacts: list bytes per element follow the density, not the run's age (docs/hardening.md).
+  Both figures, with and without the lists, are printed.
 
 usage: soak.py SEMPP_BINARY SOURCE_DIR
 environment:
@@ -91,20 +96,23 @@ def cpu_seconds(pid):
         return None
 
 
-def resident_kib(pid):
-    """VmRSS and VmHWM of a process, in KiB (None once it is gone)."""
-    try:
-        with open(f"/proc/{pid}/status") as fh:
-            fields = dict(line.split(":", 1) for line in fh if ":" in line)
-        return int(fields["VmRSS"].split()[0]), int(fields["VmHWM"].split()[0])
-    except (FileNotFoundError, ProcessLookupError, KeyError):
-        return None
+def performance_row(directory, step):
+    """The last row of a run's performance.csv at `step` (sempp writes it before that step's
+    checkpoint), as a dict of numbers, or None."""
+    found = None
+    with open(os.path.join(directory, "performance.csv")) as fh:
+        header = fh.readline().strip().split(",")
+        for line in fh:
+            values = line.strip().split(",")
+            if len(values) == len(header) and int(values[1]) == step:
+                found = dict(zip(header, map(float, values)))
+    return found
 
 
 class Run:
     """One output directory of `sempp run`, started and restarted as processes, watched through
     its checkpoint: each new checkpoint is read at once (it is replaced atomically), with the
-    process's resident set at that moment."""
+    memory sempp recorded at that step."""
 
     def __init__(self, name, directory, clock_start):
         self.name, self.dir, self.t0 = name, directory, clock_start
@@ -135,7 +143,6 @@ class Run:
         key = (st.st_ino, st.st_mtime_ns, st.st_size)
         if key == self.seen:
             return None
-        memory = resident_kib(self.proc.pid) if self.proc and self.proc.poll() is None else None
         with open(self.ckpt, "rb") as fh:
             data = fh.read()
         self.seen = key
@@ -145,10 +152,12 @@ class Run:
         row = dict(zip(table[0].split(","), table[-1].split(",")))
         info = {"wall": time.monotonic() - self.t0, "step": state_step(state), "time": float(row["time"]),
                 "cells": int(float(row["cells"])), "elements": int(float(row["elements"])), "data": data}
-        if memory:
-            info["rss_kib"], info["hwm_kib"] = memory
-            info["process"] = self.processes
-            self.samples.append({k: v for k, v in info.items() if k != "data"})
+        perf = performance_row(self.dir, info["step"])
+        if perf is None:
+            raise AssertionError(f"{self.name}: no row of performance.csv at the checkpoint's step {info['step']}")
+        info.update(rss_kib=perf["resident_bytes"] / 1024.0, hwm_kib=perf["peak_resident_bytes"] / 1024.0,
+                    list_kib=perf["neighbour_list_bytes"] / 1024.0, process=self.processes)
+        self.samples.append({k: v for k, v in info.items() if k != "data"})
         return info
 
     def kill(self):
@@ -163,20 +172,26 @@ class Run:
 
 
 def memory_figures(samples, fixed_kib, duration):
-    """Medians of the per-element resident set over the warm-up window and the end of a run."""
+    """Medians of the per-element resident set over the warm-up window and the end of a run: net
+    (less the fixed part and the neighbour lists; judged), with the lists, and the lists alone."""
     def window(lo, hi):
         rows = [s for s in samples if lo * duration <= s["wall"] <= hi * duration]
         if len(rows) < 3:
             return None
+        def median(f):
+            return statistics.median(f(s) * 1024.0 / s["elements"] for s in rows)
         return {"samples": len(rows),
                 "elements": statistics.median(s["elements"] for s in rows),
-                "net_bytes": statistics.median((s["rss_kib"] - fixed_kib) * 1024.0 / s["elements"] for s in rows),
-                "rss_bytes": statistics.median(s["rss_kib"] * 1024.0 / s["elements"] for s in rows),
+                "net_bytes": median(lambda s: s["rss_kib"] - s["list_kib"] - fixed_kib),
+                "with_lists_bytes": median(lambda s: s["rss_kib"] - fixed_kib),
+                "list_bytes": median(lambda s: s["list_kib"]),
+                "rss_bytes": median(lambda s: s["rss_kib"]),
                 "rss_mib": statistics.median(s["rss_kib"] / 1024.0 for s in rows)}
     warm, end = window(*WARM_UP), window(END, 1.0)
     out = {"warm_up": warm, "end": end}
     if warm and end:
         out["growth"] = end["net_bytes"] / warm["net_bytes"] - 1.0
+        out["growth_with_lists"] = end["with_lists_bytes"] / warm["with_lists_bytes"] - 1.0
         out["colony_grew"] = end["elements"] > warm["elements"]
     return out
 
@@ -185,10 +200,12 @@ def describe(name, m):
     if not (m["warm_up"] and m["end"]):
         return f"{name}: too few checkpoints for the memory windows"
     w, e = m["warm_up"], m["end"]
-    return (f"{name}: warm-up {w['net_bytes']:.0f} B/element net ({w['rss_bytes']:.0f} B with the fixed part; "
-            f"{w['rss_mib']:.1f} MiB, {w['elements']:.0f} elements, {w['samples']} checkpoints), "
-            f"end {e['net_bytes']:.0f} B/element net ({e['rss_bytes']:.0f} B; {e['rss_mib']:.1f} MiB, "
-            f"{e['elements']:.0f} elements, {e['samples']} checkpoints): {100 * m['growth']:+.1f} %")
+    def part(x):
+        return (f"{x['net_bytes']:.0f} B/element net, {x['list_bytes']:.0f} B lists, {x['with_lists_bytes']:.0f} B "
+                f"net with lists, {x['rss_bytes']:.0f} B raw ({x['rss_mib']:.1f} MiB, {x['elements']:.0f} elements, "
+                f"{x['samples']} checkpoints)")
+    return (f"{name}: warm-up {part(w)}; end {part(e)}: net {100 * m['growth']:+.1f} %, "
+            f"with lists {100 * m['growth_with_lists']:+.1f} %")
 
 
 class Soak(unittest.TestCase):
@@ -319,7 +336,7 @@ class Soak(unittest.TestCase):
                  + f"; {len(frames) - len(bad_frames)} of {len(frames)} frames identical")
 
         # Memory per element.
-        fixed = ref.samples[0]["rss_kib"]
+        fixed = ref.samples[0]["rss_kib"] - ref.samples[0]["list_kib"]
         mem = {"killed": memory_figures(cut.samples, fixed, killed_wall),
                "uninterrupted": memory_figures(ref.samples, fixed, ref_wall)}
         self.say(f"memory: fixed part {fixed / 1024:.1f} MiB (uninterrupted run at t = {ref.samples[0]['time']:g} s, "

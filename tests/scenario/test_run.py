@@ -95,6 +95,15 @@ class Outputs(Base):
         frames = sorted(f for f in os.listdir(os.path.join(d, "frames")) if f.endswith(".vtp"))
         self.assertEqual(len(frames), 7)  # t = 0, 0.5, ..., 3
         self.assertTrue(os.path.exists(os.path.join(d, "checkpoint", "state.ckpt")))
+        pheader, prows = read_csv(os.path.join(d, "performance.csv"))
+        self.assertEqual(pheader, ["process", "step", "time", "elements", "wall_seconds", "steps_per_second",
+                                   "resident_bytes", "peak_resident_bytes", "neighbour_list_bytes"])
+        self.assertEqual([(r["time"], r["elements"]) for r in prows], [(r["time"], r["elements"]) for r in rows])
+        self.assertTrue(all(r["process"] == 0 for r in prows))
+        self.assertTrue(all(0 < r["resident_bytes"] <= r["peak_resident_bytes"] for r in prows))
+        self.assertTrue(all(r["neighbour_list_bytes"] > 0 and r["steps_per_second"] >= 0 for r in prows))
+        self.assertTrue(all(b["step"] > a["step"] and b["wall_seconds"] > a["wall_seconds"] and b["steps_per_second"] > 0
+                            for a, b in zip(prows, prows[1:])))
 
     def test_frames_parse_with_vtk_and_hold_every_element(self):
         import vtk
@@ -278,6 +287,14 @@ class Resume(Base):
         self.assertEqual(slurp(os.path.join(full, "frames", last)),
                          slurp(os.path.join(cut, "frames", last)))
         self.assertIn("resumed", json.loads(slurp(os.path.join(cut, "manifest.json"), "r")))
+        # performance.csv is not cut back: the killed process's rows, then the resumed one's from
+        # the checkpoint on, to the same last step as the uninterrupted run.
+        _, done = read_csv(os.path.join(full, "performance.csv"))
+        _, rows = read_csv(os.path.join(cut, "performance.csv"))
+        self.assertEqual(sorted({r["process"] for r in rows}), [0, 1])
+        resumed = [r for r in rows if r["process"] == 1]
+        self.assertEqual(resumed[-1]["step"], done[-1]["step"])
+        self.assertEqual([r["step"] for r in resumed], [r["step"] for r in done if r["step"] >= resumed[0]["step"]])
 
     def test_full_disk_stops_cleanly_and_resume_completes(self):
         full, cut = self.out("full"), self.out("cut")

@@ -106,4 +106,15 @@ std::string now_iso() {
   return buf;
 }
 
+ProcessMemory process_memory() {
+  ProcessMemory m;
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    const auto kib = [&](const char* key) { return 1024 * std::stoull(line.substr(std::strlen(key))); };  // "VmRSS:  123 kB"
+    if (line.rfind("VmRSS:", 0) == 0) m.resident = kib("VmRSS:");
+    else if (line.rfind("VmHWM:", 0) == 0) m.peak = kib("VmHWM:");
+  }
+  return m;
+}
+
 }  // namespace sempp::io

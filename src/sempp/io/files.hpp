@@ -1,6 +1,7 @@
 #pragma once
 // File helpers: atomic writes (temporary file, then rename, so a reader never sees a truncated
 // file and the previous version survives a failed write) and errors that name the file.
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -34,6 +35,13 @@ class AppendFile {
 
 // The current time, UTC, ISO 8601 ("2024-05-01T12:00:00Z"), for manifests.
 std::string now_iso();
+
+// This process's resident set and its peak (VmRSS, VmHWM of /proc/self/status), bytes; 0 where
+// the system does not tell.
+struct ProcessMemory {
+  std::uint64_t resident = 0, peak = 0;
+};
+ProcessMemory process_memory();
 
 // Truncates a file to `size` bytes (resume).
 void truncate_file(const std::string& path, std::uint64_t size);

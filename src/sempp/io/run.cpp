@@ -42,6 +42,7 @@ class RunOutput final : public RunObserver {
     if (resuming) {
       truncate_file(path("observables.csv"), resume->meta.observables_bytes);
       truncate_file(path("cells.csv"), resume->meta.cells_bytes);
+      // performance.csv is not cut back: its rows are this machine's, not the state's.
       frames_ = resume->meta.frames;
       if (file_exists(path("manifest.json"))) {
         manifest_ = nlohmann::json::parse(read_file(path("manifest.json")), nullptr, false);
@@ -54,6 +55,12 @@ class RunOutput final : public RunObserver {
     }
     observables_ = std::make_unique<AppendFile>(path("observables.csv"), !resuming);
     cells_ = std::make_unique<AppendFile>(path("cells.csv"), !resuming);
+    const bool had_performance = resuming && file_exists(path("performance.csv"));
+    performance_ = std::make_unique<AppendFile>(path("performance.csv"), !had_performance);
+    if (!had_performance)
+      performance_->write("process,step,time,elements,wall_seconds,steps_per_second,resident_bytes,peak_resident_bytes,"
+                          "neighbour_list_bytes\n");
+    process_ = resuming ? manifest_["resumed"].size() : 0;
     header_written_ = resuming;
     manifest_["sempp_version"] = SEMPP_VERSION;
     manifest_["scenario_file"] = options.scenario_path;
@@ -144,11 +151,28 @@ class RunOutput final : public RunObserver {
       rows += "\n";
     }
     cells_->write(rows);
+    performance_row(sim);
+  }
+
+  // One row of performance.csv per observables row: this process's wall time and speed since
+  // its previous row, its memory, and the neighbour lists' share of it.
+  void performance_row(const Simulation& sim) {
+    const double wall = seconds_since(process_clock_);
+    const std::uint64_t step = sim.engine().step_index();
+    const double rate = wall > last_row_wall_ && last_row_step_ ? static_cast<double>(step - *last_row_step_) / (wall - last_row_wall_) : 0.0;
+    const ProcessMemory m = process_memory();
+    performance_->write(std::to_string(process_) + "," + std::to_string(step) + "," + format_double(sim.engine().time()) +
+                        "," + std::to_string(sim.engine().elements.live()) + "," + format_double(wall) + "," +
+                        format_double(rate) + "," + std::to_string(m.resident) + "," + std::to_string(m.peak) + "," +
+                        std::to_string(sim.engine().neighbor_list().bytes()) + "\n");
+    last_row_wall_ = wall;
+    last_row_step_ = step;
   }
 
   void checkpoint(const Simulation& sim) override {
     observables_->flush();
     cells_->flush();
+    performance_->flush();  // before the checkpoint: a reader that sees it finds the rows up to it
     Checkpoint c;
     c.meta.scenario_json = scenario_json_;
     c.meta.observables_bytes = observables_->size();
@@ -175,6 +199,7 @@ class RunOutput final : public RunObserver {
   void finish() {
     observables_->flush();
     cells_->flush();
+    performance_->flush();
     manifest_["finished"] = now_iso();
     manifest_["status"] = "finished";
     double wall = 0;
@@ -207,12 +232,15 @@ class RunOutput final : public RunObserver {
   std::string scenario_json_;
   RunOptions options_;
   nlohmann::json manifest_;
-  std::unique_ptr<AppendFile> observables_, cells_;
+  std::unique_ptr<AppendFile> observables_, cells_, performance_;
+  std::size_t process_ = 0;  // 0 for the first process of a run, k for its k-th resume
   bool header_written_ = false;
   std::vector<std::pair<double, std::string>> frames_;
   std::string last_frame_;
   bool show_progress_ = false;
-  Clock::time_point stage_clock_ = Clock::now(), last_print_{};
+  Clock::time_point stage_clock_ = Clock::now(), last_print_{}, process_clock_ = Clock::now();
+  double last_row_wall_ = 0.0;
+  std::optional<std::uint64_t> last_row_step_;
   std::uint64_t stage_first_step_ = 0, calls_ = 0;
   std::size_t resumed_stage_ = ~std::size_t{0};
 };
@@ -226,7 +254,7 @@ void prepare_directory(const std::string& dir, bool resume, bool force) {
   if (resume && !fs::exists(fs::path(dir) / "checkpoint" / "state.ckpt", ec))
     throw InputError("cannot resume: no checkpoint at " + (fs::path(dir) / "checkpoint" / "state.ckpt").string());
   if (!resume && had_run) {  // --force: clear the old run's files, keep anything else
-    for (const char* f : {"manifest.json", "observables.csv", "cells.csv", "scenario.toml"}) fs::remove(fs::path(dir) / f, ec);
+    for (const char* f : {"manifest.json", "observables.csv", "cells.csv", "performance.csv", "scenario.toml"}) fs::remove(fs::path(dir) / f, ec);
     fs::remove_all(fs::path(dir) / "frames", ec);
     fs::remove_all(fs::path(dir) / "checkpoint", ec);
   }
