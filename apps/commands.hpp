@@ -12,5 +12,6 @@ void add_schema_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_ensemble_command(CLI::App& app);
 void add_lammps_data_command(CLI::App& app);
+void add_from_lammps_command(CLI::App& app);
 
 }  // namespace sempp::cli

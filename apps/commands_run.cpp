@@ -124,4 +124,36 @@ void add_lammps_data_command(CLI::App& app) {
   });
 }
 
+void add_from_lammps_command(CLI::App& app) {
+  auto file = std::make_shared<std::string>();
+  auto dump = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  auto timestep = std::make_shared<std::optional<std::uint64_t>>();
+  CLI::App* cmd = app.add_subcommand(
+      "from-lammps", "Turn a snapshot of a sempp-lammps dump into a native state (a checkpoint for a scenario's initial.checkpoint)");
+  cmd->add_option("file", *file, "Scenario file (TOML) whose cell types the atoms have; its own cells are not added")->required();
+  cmd->add_option("dump", *dump, "LAMMPS text dump: dump custom ... id mol type x y z d_phi i_phistate d_radius")->required();
+  cmd->add_option("-o,--out", *out, "Checkpoint to write")->required();
+  cmd->add_option("--timestep", *timestep, "Snapshot to take (default: the last)");
+  cmd->add_option("--set", *overrides, "Override a value: KEY.PATH=VALUE (repeatable)")->take_all();
+  cmd->callback([file, dump, out, overrides, timestep] {
+    const io::LoadedScenario loaded = io::load_scenario(*file, *overrides);
+    Scenario empty = loaded.scenario;  // the laws and types, without the scenario's own initial state
+    empty.cells.clear();
+    empty.lattices.clear();
+    empty.initial_checkpoint.reset();
+    Simulation sim(empty);
+    const io::LammpsSnapshot snap = io::read_lammps_dump(io::read_file(*dump), *dump, *timestep);
+    io::add_lammps_atoms(sim, snap, *dump);
+    io::Checkpoint c;
+    c.meta.scenario_json = io::to_json_text(loaded.resolved);
+    c.state = sim.save_state();
+    io::write_file_atomic(*out, io::encode_checkpoint(c));
+    std::cout << "sempp: " << sim.engine().elements.live() << " elements in " << sim.engine().cells.alive_count()
+              << " cells (timestep " << snap.timestep << ") written to " << *out << "; start a scenario from it with\n"
+              << "  [initial]\n  checkpoint = \"" << *out << "\"\n";
+  });
+}
+
 }  // namespace sempp::cli

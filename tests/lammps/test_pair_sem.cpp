@@ -17,7 +17,9 @@
 #include "input.h"
 #include "lammps.h"
 #include "register.h"
+#include "sempp/core/error.hpp"
 #include "sempp/forces/pair_resolve.hpp"
+#include "sempp/io/checkpoint.hpp"
 #include "sempp/io/files.hpp"
 #include "sempp/io/lammps_data.hpp"
 #include "sempp/io/scenario_file.hpp"
@@ -75,9 +77,9 @@ void write_data(const Fixture& fx) {
   io::write_file_atomic(fx.data, io::lammps_data(fx.sim->engine(), "sempp test configuration", 1e-5));
 }
 
-// Runs the data file through sempp-lammps: `steps` steps of fix sem/bd (0: forces only). Returns
-// the per-atom `what` ("f" or "x") by atom id on rank 0.
-std::vector<double> run_lammps(const Fixture& fx, int steps, bool positions) {
+// Runs the data file through sempp-lammps: `steps` steps of fix sem/bd (0: forces only), with
+// `extra` commands before the run. Returns the per-atom forces or positions by atom id on rank 0.
+std::vector<double> run_lammps(const Fixture& fx, int steps, bool positions, const std::vector<std::string>& extra = {}) {
   const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
   auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), MPI_COMM_WORLD);
   sempp::lammps::register_styles(lmp);
@@ -87,6 +89,7 @@ std::vector<double> run_lammps(const Fixture& fx, int steps, bool positions) {
                                      "pair_style sem " + fx.scenario, "pair_coeff * *", "mass * 1.0",
                                      "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"};  // boundary f: the data file pads the box
   if (steps > 0) script.insert(script.end(), {"fix bd all sem/bd " + fx.scenario, "timestep 1e-3"});
+  script.insert(script.end(), extra.begin(), extra.end());
   script.push_back("run " + std::to_string(steps));
   for (const std::string& line : script) lmp->input->one(line);
   // Values by atom id, summed over ranks (each atom is local on exactly one).
@@ -173,6 +176,118 @@ TEST(FixSemBd, ThermalTrajectoryFollowsTheNativeEngine) {
   EXPECT_LT(worst, 1e-9 * r_eq) << "largest deviation from the native trajectory: " << worst / r_eq << " r_eq";
   std::printf("fix sem/bd, %d steps: largest deviation from the native engine %.3g r_eq (largest move %.3g r_eq)\n",
               steps, worst / r_eq, moved / r_eq);
+}
+
+// sempp from-lammps: a dump of sempp-lammps (full precision) becomes the same native elements.
+std::vector<std::string> dump_commands(const std::string& file, int every) {
+  return {"dump d all custom " + std::to_string(every) + " " + file + " id mol type x y z d_phi i_phistate d_radius",
+          "dump_modify d format float %.17g"};
+}
+
+std::unique_ptr<Simulation> from_dump(const Fixture& fx, const std::string& file, std::optional<std::uint64_t> timestep) {
+  Scenario empty = io::load_scenario(fx.scenario).scenario;
+  empty.cells.clear();
+  auto sim = std::make_unique<Simulation>(empty);
+  io::add_lammps_atoms(*sim, io::read_lammps_dump(io::read_file(file), file, timestep), file);
+  return sim;
+}
+
+TEST(FromLammps, DumpAtTheStartGivesTheSameElements) {
+  Fixture fx = prepare("roundtrip.toml", kScenario, true);
+  const std::string dump = fx.dir + "/roundtrip.dump";
+  run_lammps(fx, 0, false, dump_commands(dump, 1));
+  if (rank() != 0) return;
+  const auto back = from_dump(fx, dump, 0);
+  const ElementStore &a = fx.sim->engine().elements, &b = back->engine().elements;
+  ASSERT_EQ(a.slots(), b.slots());
+  ASSERT_EQ(back->engine().cells.size(), fx.sim->engine().cells.size());
+  std::size_t ramping = 0;
+  for (Slot i = 0; i < a.slots(); ++i) {  // both in id order
+    ASSERT_EQ(a.id[i], b.id[i]);
+    EXPECT_EQ(a.position[i], b.position[i]) << "element " << a.id[i];  // %.17g round-trips doubles
+    EXPECT_EQ(a.cell[i], b.cell[i]);
+    EXPECT_EQ(a.type[i], b.type[i]);
+    EXPECT_EQ(a.kind[i], b.kind[i]);
+    EXPECT_EQ(a.radius[i], b.radius[i]);
+    EXPECT_DOUBLE_EQ(a.drag[i], b.drag[i]);
+    EXPECT_EQ(a.phi[i], b.phi[i]);
+    EXPECT_EQ(a.phi_state[i], b.phi_state[i]);
+    ramping += b.phi_state[i] != PhiState::Steady;
+    if (b.phi_state[i] == PhiState::Polymerizing) {
+      EXPECT_EQ(b.ramp_to[i], std::max(1.0, b.phi[i]));
+    }
+    if (b.phi_state[i] == PhiState::Depolymerizing) {
+      EXPECT_EQ(b.ramp_to[i], b.phi[i] > 1.0 ? 1.0 : 0.0);
+    }
+  }
+  EXPECT_GT(ramping, 40u);
+  EXPECT_EQ(b.next_id(), a.next_id());
+  for (CellId c = 0; c < fx.sim->engine().cells.size(); ++c)
+    EXPECT_EQ(back->engine().cells[c].elements, fx.sim->engine().cells[c].elements);
+}
+
+TEST(FromLammps, ThermalRunContinuesNatively) {
+  Fixture fx = prepare("continue.toml", kThermal, false);
+  const std::string dump = fx.dir + "/continue.dump";
+  const int steps = 200;
+  run_lammps(fx, steps, true, dump_commands(dump, 100));
+  if (rank() != 0) return;
+  const auto back = from_dump(fx, dump, {});  // the last snapshot: step 200
+  Engine& e = fx.sim->engine();
+  e.run(steps);
+  const double r_eq = fx.sim->scaled()[0].r_eq;
+  const ElementStore &a = e.elements, &b = back->engine().elements;
+  ASSERT_EQ(a.slots(), b.slots());
+  std::vector<Vec3> native(a.slots());  // by id: the engine reorders its slots as it runs
+  for (Slot i = 0; i < a.slots(); ++i) native.at(a.id[i]) = a.position[i];
+  double worst = 0.0;
+  for (Slot i = 0; i < b.slots(); ++i) worst = std::max(worst, norm(native.at(b.id[i]) - b.position[i]));
+  EXPECT_LT(worst, 1e-9 * r_eq);
+  // The converted state starts a scenario as its [initial] checkpoint, and the run goes on.
+  io::Checkpoint c;
+  c.state = back->save_state();
+  const std::string ckpt = fx.dir + "/continue.ckpt";
+  io::write_file_atomic(ckpt, io::encode_checkpoint(c));
+  Scenario next = io::load_scenario(fx.scenario).scenario;
+  next.cells.clear();
+  next.initial_checkpoint = "continue.ckpt";
+  Simulation cont(next, io::decode_checkpoint(io::read_file(ckpt), ckpt).state);
+  EXPECT_EQ(cont.engine().elements.live(), a.live());
+  EXPECT_EQ(cont.engine().cells.alive_count(), 2u);
+  cont.engine().run(10);
+  EXPECT_EQ(cont.engine().elements.live(), a.live());
+}
+
+TEST(FromLammps, BadDumpsNameTheFileLineAndWhatWasExpected) {
+  if (rank() != 0) return;
+  const std::string head = "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n";
+  const std::string atoms = "ITEM: ATOMS type mol id x y z extra\n1 1 2 0.5 0.5 0.5 9\n1 2 1 0.1 0.2 0.3 9\n";
+  // Columns in any order, others ignored, no properties: steady SCEs; atoms sorted by id.
+  const io::LammpsSnapshot ok = io::read_lammps_dump(head + atoms, "ok.dump");
+  ASSERT_EQ(ok.atoms.size(), 2u);
+  EXPECT_EQ(ok.timestep, 7u);
+  EXPECT_EQ(ok.atoms[0].id, 1u);
+  EXPECT_EQ(ok.atoms[0].mol, 2u);
+  EXPECT_EQ(ok.atoms[0].x, (Vec3{0.1, 0.2, 0.3}));
+  EXPECT_EQ(ok.atoms[1].phi, 1.0);
+  auto message = [](const std::string& text, std::optional<std::uint64_t> ts = {}) {
+    try {
+      io::read_lammps_dump(text, "bad.dump", ts);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("hello\n"), "bad.dump:1: expected \"ITEM: TIMESTEP\" (a LAMMPS text dump)");
+  EXPECT_EQ(message(head + "ITEM: ATOMS id type x y z\n"),
+            "bad.dump:9: the dump has no column \"mol\" (dump custom ... id mol type x y z d_phi i_phistate d_radius)");
+  EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z\n1 1 1 0 0 zero\n"), "bad.dump:10: z: expected a number, got \"zero\"");
+  EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z\n1 1 1 0 0 0\n"), "bad.dump:10: the file ends where an atom was expected");
+  EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z\n1 1 1 0 0 0\n1 1 1 1 1 1\n"), "bad.dump: atom id 1 appears twice at timestep 7");
+  EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z d_phi i_phistate d_radius\n1 1 1 0 0 0 1 3 0\n2 1 1 1 1 1 1 0 0\n"),
+            "bad.dump:10: expected d_phi >= 0, i_phistate 0, 1 or 2 and d_radius >= 0");
+  EXPECT_EQ(message(head + atoms, 8), "bad.dump: no snapshot at timestep 8");
+  EXPECT_EQ(message(""), "bad.dump: no snapshot (ITEM: TIMESTEP ...)");
 }
 
 int main(int argc, char** argv) {

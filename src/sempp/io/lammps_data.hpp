@@ -6,12 +6,44 @@
 //   2 depolymerizing) and nucleus radius (m; 0 for an SCE).
 // Periodic axes keep the box; open axes get the elements' extent padded by `pad` (m) on both
 // sides (LAMMPS boundary f or s there). 2D states are written with z in [-pad, pad].
+//
+// Back: a snapshot of a LAMMPS text dump (`dump ID all custom N FILE id mol type x y z d_phi
+// i_phistate d_radius`, the per-atom columns in any order, others ignored; without the last three
+// every atom is a steady SCE at phi 1) becomes the elements and cells of a native state.
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "sempp/sim/engine.hpp"
+#include "sempp/sim/simulation.hpp"
 
 namespace sempp::io {
 
 std::string lammps_data(const Engine& e, const std::string& title, double pad);
+
+struct LammpsAtom {
+  std::uint64_t id = 0, mol = 0;  // atom id = element id + 1, molecule id = cell id + 1
+  int type = 0;                   // cell type + 1
+  Vec3 x{};
+  double phi = 1.0;
+  int phi_state = 0;    // 0 steady, 1 polymerizing, 2 depolymerizing
+  double radius = 0.0;  // > 0: a nucleus of this radius (m)
+};
+
+struct LammpsSnapshot {
+  std::uint64_t timestep = 0;
+  std::vector<LammpsAtom> atoms;  // sorted by id
+};
+
+// The snapshot at `timestep` (the last one if none is given). Errors name the file and line.
+LammpsSnapshot read_lammps_dump(const std::string& text, const std::string& path, std::optional<std::uint64_t> timestep = {});
+
+// Adds the snapshot's atoms as the elements (ids kept) and cells (ids kept; cells without atoms
+// are created dead) of `sim`, which must hold none yet. Drags come from the scenario's types (an
+// SCE eta, a nucleus nucleus_drag x eta). An element still ramping keeps its phi and ramps on:
+// polymerizing to max(1, phi), depolymerizing to 1 from above 1 (swelling reverted) or to 0 (its
+// removal); a state loaded as a scenario's [initial] checkpoint completes such ramps at once, as
+// it does for native states.
+void add_lammps_atoms(Simulation& sim, const LammpsSnapshot& snapshot, const std::string& path);
 
 }  // namespace sempp::io
