@@ -97,7 +97,7 @@ add_test(NAME cli_guards COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cl
 set_tests_properties(cli_guards PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 # The fuzz targets' inputs replayed without libFuzzer: the corpus and the findings turned into
 # regression inputs (tests/fuzz/regressions/), in every build (the asan preset included).
-foreach(target scenario checkpoint)
+foreach(target scenario checkpoint lammps_dump)
   add_executable(fuzz_replay_${target} fuzz/fuzz_${target}.cpp fuzz/replay_main.cpp)
   target_link_libraries(fuzz_replay_${target} PRIVATE sempp sempp_io)
   add_test(NAME fuzz_replay_${target}
@@ -106,8 +106,10 @@ foreach(target scenario checkpoint)
   set_tests_properties(fuzz_replay_${target} PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
 target_link_libraries(fuzz_replay_checkpoint PRIVATE ZLIB::ZLIB)
-target_compile_definitions(fuzz_replay_checkpoint PRIVATE
-                           SEMPP_FUZZ_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/checkpoint_scenario.toml")
+foreach(target checkpoint lammps_dump)
+  target_compile_definitions(fuzz_replay_${target} PRIVATE
+                             SEMPP_FUZZ_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/checkpoint_scenario.toml")
+endforeach()
 # Soak (issue #11): a 2D colony SIGKILLed at seeded random times and resumed for SEMPP_SOAK_MINUTES
 # (default 30) of wall time, against an uninterrupted run (exact final state, memory per element);
 # about twice that in all. `ctest --preset soak`; docs/hardening.md. Its 20-second version runs in

@@ -285,7 +285,7 @@ TEST(FromLammps, BadDumpsNameTheFileLineAndWhatWasExpected) {
   EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z\n1 1 1 0 0 0\n"), "bad.dump:10: the file ends where an atom was expected");
   EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z\n1 1 1 0 0 0\n1 1 1 1 1 1\n"), "bad.dump: atom id 1 appears twice at timestep 7");
   EXPECT_EQ(message(head + "ITEM: ATOMS id mol type x y z d_phi i_phistate d_radius\n1 1 1 0 0 0 1 3 0\n2 1 1 1 1 1 1 0 0\n"),
-            "bad.dump:10: expected d_phi >= 0, i_phistate 0, 1 or 2 and d_radius >= 0");
+            "bad.dump:10: expected finite d_phi >= 0, i_phistate 0, 1 or 2 and finite d_radius >= 0");
   EXPECT_EQ(message(head + atoms, 8), "bad.dump: no snapshot at timestep 8");
   EXPECT_EQ(message(""), "bad.dump: no snapshot (ITEM: TIMESTEP ...)");
 }

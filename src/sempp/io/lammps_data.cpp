@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "sempp/core/error.hpp"
+#include "sempp/sim/guards.hpp"
 
 namespace sempp::io {
 
@@ -145,8 +147,9 @@ LammpsSnapshot read_lammps_dump(const std::string& text, const std::string& path
         atom.phi = number<double>(col("d_phi"), lines, "d_phi");
         atom.phi_state = number<int>(col("i_phistate"), lines, "i_phistate");
         atom.radius = number<double>(col("d_radius"), lines, "d_radius");
-        if (!(atom.phi >= 0.0) || atom.phi_state < 0 || atom.phi_state > 2 || !(atom.radius >= 0.0))
-          throw lines.fail("expected d_phi >= 0, i_phistate 0, 1 or 2 and d_radius >= 0");
+        if (!(std::isfinite(atom.phi) && atom.phi >= 0.0) || atom.phi_state < 0 || atom.phi_state > 2 ||
+            !(std::isfinite(atom.radius) && atom.radius >= 0.0))
+          throw lines.fail("expected finite d_phi >= 0, i_phistate 0, 1 or 2 and finite d_radius >= 0");
       }
       for (int a = 0; a < 3; ++a)
         if (!std::isfinite(atom.x[a])) throw lines.fail("atom " + std::to_string(atom.id) + " has a non-finite position");
@@ -185,6 +188,10 @@ void add_lammps_atoms(Simulation& sim, const LammpsSnapshot& snapshot, const std
         throw InputError(where(a) + std::string(1, "xyz"[d]) + " = " + format_double(a.x[d]) + " m is outside the scenario's periodic box");
   }
   const std::uint64_t cells = cell_type.empty() ? 0 : cell_type.rbegin()->first;
+  // Molecules without atoms become dead cells: a few are a colony's history, billions a mistake.
+  if (cells > 16 * snapshot.atoms.size() + 16 || cells > std::numeric_limits<CellId>::max())
+    throw InputError(path + ": molecule ids up to " + std::to_string(cells) + " for " + std::to_string(snapshot.atoms.size()) +
+                     " atoms (each molecule id is a cell id): renumber the molecules");
   for (std::uint64_t m = 1; m <= cells; ++m) {
     const auto it = cell_type.find(m);
     e.add_cell(static_cast<std::uint16_t>(it == cell_type.end() ? 0 : it->second - 1));
@@ -210,6 +217,8 @@ void add_lammps_atoms(Simulation& sim, const LammpsSnapshot& snapshot, const std
   s.restore_counters(snapshot.atoms.empty() ? 0 : static_cast<ElementId>(snapshot.atoms.back().id));
   for (std::uint64_t m = 1; m <= cells; ++m)
     if (e.cells.rows[m - 1].elements == 0) e.cells.rows[m - 1].alive = false;
+  if (const std::string why = invalid_state(s, e.cells, sc.types.size()); !why.empty())
+    throw InputError(path + " (timestep " + std::to_string(snapshot.timestep) + "): " + why);
 }
 
 }  // namespace sempp::io
