@@ -87,6 +87,10 @@ if(SEMPP_LAMMPS)
     set_tests_properties(lammps_pair_forces_np${np} PROPERTIES LABELS unit
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
   endforeach()
+  # lammps/examples/ run as documented, on 2 ranks, and their end states convert back.
+  add_test(NAME lammps_examples COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_examples.py
+                                        $<TARGET_FILE:sempp_cli> $<TARGET_FILE:sempp-lammps> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lammps_examples PROPERTIES LABELS unit)
 endif()
 # Numerical guards: time-step limits, step displacement, coincident elements, saved states.
 sempp_test(test_guards unit/test_guards.cpp)

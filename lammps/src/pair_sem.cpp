@@ -73,11 +73,14 @@ void PairSem::init_style() {
   phi_state_ = istate >= 0 && flag == 0 && cols == 0 ? atom->ivector[istate] : nullptr;
   const int irad = atom->find_custom("radius", flag, cols);
   radius_ = irad >= 0 && flag == 1 && cols == 0 ? atom->dvector[irad] : nullptr;
+  const int ito = atom->find_custom("ramp_to", flag, cols);
+  const double* ramp_to = ito >= 0 && flag == 1 && cols == 0 ? atom->dvector[ito] : nullptr;
   // The range of the farthest-reaching pair present: phi above 1 (swelling, with the native lists'
-  // cap) and the largest nucleus extend it.
+  // cap; a ramp's target included, fix sem/ramp) and the largest nucleus extend it.
   double local[2] = {1.0, 0.0};  // max phi cap, max nucleus radius
   for (int i = 0; i < atom->nlocal; ++i) {
     if (phi_) local[0] = std::max(local[0], neighbors::phi_cap(phi_[i]));
+    if (phi_state_ && ramp_to && phi_state_[i] != 0) local[0] = std::max(local[0], neighbors::phi_cap(ramp_to[i]));
     if (radius_) local[1] = std::max(local[1], radius_[i]);
   }
   double global[2] = {1.0, 0.0};

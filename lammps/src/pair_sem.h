@@ -4,7 +4,8 @@
 //
 //   pair_style sem tissue.toml
 //   pair_coeff * *
-//   fix props all property/atom d_phi i_phistate d_radius ghost yes   (optional)
+//   fix props all property/atom d_phi i_phistate d_radius ghost yes   (optional; sempp lammps-data
+//     files add d_ramp_from d_ramp_to d_ramp_start d_ramp_duration for fix sem/ramp)
 //
 // LAMMPS atom type k is the scenario's cell type k - 1 (in file order); the molecule id is the
 // cell: two atoms of one molecule interact by the intra-cell law, others by the inter-cell law.

@@ -352,11 +352,12 @@ class Resume(Base):
 
 class LammpsData(Base):
     def atoms(self, path):
-        """{atom id: (molecule, type, x, y, z)} and {atom id: (phi, state, radius)} of a data file."""
+        """{atom id: (molecule, type, x, y, z)} and {atom id: (phi, state, radius)} of a data file
+        (the ramp columns that follow are checked in tests/lammps)."""
         lines = slurp(path, "r").splitlines()
         atoms_at, props_at = lines.index("Atoms # molecular"), lines.index("Properties")
         atoms = {int(l.split()[0]): tuple(map(float, l.split()[1:])) for l in lines[atoms_at + 2:props_at - 1]}
-        props = {int(l.split()[0]): tuple(map(float, l.split()[1:])) for l in lines[props_at + 2:] if l.strip()}
+        props = {int(l.split()[0]): tuple(map(float, l.split()[1:4])) for l in lines[props_at + 2:] if l.strip()}
         count = int(next(l for l in lines if l.endswith(" atoms")).split()[0])
         return count, atoms, props
 

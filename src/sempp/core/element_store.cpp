@@ -60,10 +60,9 @@ void ElementStore::advance_ramps(double t, std::vector<Slot>& killed) {
   const std::size_t n = slots();
   for (std::size_t i = 0; i < n; ++i) {
     if (phi_state[i] == PhiState::Steady) continue;
-    const double T = ramp_duration[i];
-    const double u = T > 0.0 ? std::clamp((t - ramp_start[i]) / T, 0.0, 1.0) : 1.0;
-    phi[i] = u < 1.0 ? ramp_from[i] + (ramp_to[i] - ramp_from[i]) * u : ramp_to[i];
-    if (u < 1.0) continue;
+    const RampPoint p = ramp_point(ramp_from[i], ramp_to[i], ramp_start[i], ramp_duration[i], t);
+    phi[i] = p.phi;
+    if (!p.done) continue;
     const bool removal = phi_state[i] == PhiState::Depolymerizing && ramp_to[i] == 0.0;
     phi_state[i] = PhiState::Steady;
     if (removal) {

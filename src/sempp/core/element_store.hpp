@@ -17,6 +17,19 @@
 
 namespace sempp {
 
+// phi of a linear ramp (Eq. 11) from `from` to `to` over [start, start + duration] at time t, and
+// whether it has ended (a ramp of duration 0 ends at once). Shared by the native engine and
+// sempp-lammps's fix sem/ramp.
+struct RampPoint {
+  double phi;
+  bool done;
+};
+inline RampPoint ramp_point(double from, double to, double start, double duration, double t) {
+  const double u = duration > 0.0 ? (t - start) / duration : 1.0;
+  if (u >= 1.0) return {to, true};
+  return {from + (to - from) * (u > 0.0 ? u : 0.0), false};
+}
+
 struct ElementInit {
   Vec3 position{};
   CellId cell = 0;

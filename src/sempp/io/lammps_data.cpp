@@ -45,7 +45,8 @@ std::string lammps_data(const Engine& e, const std::string& title, double pad) {
   for (Slot i = 0; i < s.slots(); ++i)
     if (s.alive(i))
       out << s.id[i] + 1 << ' ' << s.phi[i] << ' ' << static_cast<int>(s.phi_state[i]) << ' '
-          << (s.kind[i] == ElementKind::Nucleus ? s.radius[i] : 0.0) << '\n';
+          << (s.kind[i] == ElementKind::Nucleus ? s.radius[i] : 0.0) << ' ' << s.ramp_from[i] << ' ' << s.ramp_to[i] << ' '
+          << s.ramp_start[i] - e.time() << ' ' << s.ramp_duration[i] << '\n';  // ramp start on the LAMMPS clock
   return out.str();
 }
 

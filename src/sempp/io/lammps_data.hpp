@@ -1,9 +1,12 @@
 #pragma once
 // A native state as a LAMMPS data file (atom_style molecular) for sempp-lammps:
 //   atom id = element id + 1, molecule id = cell id + 1, atom type = cell type + 1, x y z (m);
-//   a Properties section for `fix ID all property/atom d_phi i_phistate d_radius ghost yes`
-//   read by `read_data FILE fix ID NULL Properties`: phi, phi state (0 steady, 1 polymerizing,
-//   2 depolymerizing) and nucleus radius (m; 0 for an SCE).
+//   a Properties section for `fix ID all property/atom d_phi i_phistate d_radius d_ramp_from
+//   d_ramp_to d_ramp_start d_ramp_duration ghost yes`, read by `read_data FILE fix ID NULL
+//   Properties`: phi, phi state (0 steady, 1 polymerizing, 2 depolymerizing), nucleus radius (m;
+//   0 for an SCE) and the phi ramp that fix sem/ramp advances (start in s on the LAMMPS clock,
+//   whose 0 is this state's time). One fix for all seven: this LAMMPS reads only the first of
+//   several fix sections of a data file.
 // Periodic axes keep the box; open axes get the elements' extent padded by `pad` (m) on both
 // sides (LAMMPS boundary f or s there). 2D states are written with z in [-pad, pad].
 //
