@@ -139,18 +139,13 @@ void add_from_lammps_command(CLI::App& app) {
   cmd->add_option("--set", *overrides, "Override a value: KEY.PATH=VALUE (repeatable)")->take_all();
   cmd->callback([file, dump, out, overrides, timestep] {
     const io::LoadedScenario loaded = io::load_scenario(*file, *overrides);
-    Scenario empty = loaded.scenario;  // the laws and types, without the scenario's own initial state
-    empty.cells.clear();
-    empty.lattices.clear();
-    empty.initial_checkpoint.reset();
-    Simulation sim(empty);
     const io::LammpsSnapshot snap = io::read_lammps_dump(io::read_file(*dump), *dump, *timestep);
-    io::add_lammps_atoms(sim, snap, *dump);
+    const auto sim = io::simulation_from_lammps(loaded.scenario, snap, *dump);
     io::Checkpoint c;
     c.meta.scenario_json = io::to_json_text(loaded.resolved);
-    c.state = sim.save_state();
+    c.state = sim->save_state();
     io::write_file_atomic(*out, io::encode_checkpoint(c));
-    std::cout << "sempp: " << sim.engine().elements.live() << " elements in " << sim.engine().cells.alive_count()
+    std::cout << "sempp: " << sim->engine().elements.live() << " elements in " << sim->engine().cells.alive_count()
               << " cells (timestep " << snap.timestep << ") written to " << *out << "; start a scenario from it with\n"
               << "  [initial]\n  checkpoint = \"" << *out << "\"\n";
   });

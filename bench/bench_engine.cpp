@@ -101,7 +101,6 @@ void run_rebuild(benchmark::State& state) {
   state.counters["bytes_per_element"] = static_cast<double>(e->neighbor_list().bytes()) / static_cast<double>(e->elements.live());
 }
 
-// Peak resident memory of this process (bytes), from /proc/self/status.
 // Cost per element-step against size (Cells1000, one thread) and, in its own process (filter
 // '^Memory'), the peak memory of a 10^7-element system with its lists.
 void run_scaling(benchmark::State& state) {

@@ -1,4 +1,4 @@
-// libFuzzer target: LAMMPS dump text -> read_lammps_dump -> add_lammps_atoms (`sempp from-lammps`)
+// libFuzzer target: LAMMPS dump text -> read_lammps_dump -> simulation_from_lammps (`sempp from-lammps`)
 // into the 2D two-type scenario of the checkpoint corpus (its own cells left out). Rejection must
 // be InputError or RuntimeError. A snapshot that is accepted must give a state that starts that
 // scenario as its [initial] checkpoint with the same elements and runs a step (GuardError allowed):
@@ -33,10 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const io::LammpsSnapshot snap = io::read_lammps_dump(text, "fuzz.dump");
     if (snap.atoms.size() > 2000) return 0;  // valid, but not what this target explores
-    Simulation imported(without_cells());
-    io::add_lammps_atoms(imported, snap, "fuzz.dump");
-    state = imported.save_state();
-    elements = imported.engine().elements.live();
+    const auto imported = io::simulation_from_lammps(without_cells(), snap, "fuzz.dump");
+    state = imported->save_state();
+    elements = imported->engine().elements.live();
   } catch (const InputError&) {
     return 0;
   } catch (const RuntimeError&) {

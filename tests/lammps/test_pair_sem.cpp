@@ -237,11 +237,8 @@ std::vector<std::string> dump_commands(const std::string& file, int every) {
 }
 
 std::unique_ptr<Simulation> from_dump(const Fixture& fx, const std::string& file, std::optional<std::uint64_t> timestep) {
-  Scenario empty = io::load_scenario(fx.scenario).scenario;
-  empty.cells.clear();
-  auto sim = std::make_unique<Simulation>(empty);
-  io::add_lammps_atoms(*sim, io::read_lammps_dump(io::read_file(file), file, timestep), file);
-  return sim;
+  return io::simulation_from_lammps(io::load_scenario(fx.scenario).scenario,
+                                    io::read_lammps_dump(io::read_file(file), file, timestep), file);
 }
 
 TEST(FromLammps, DumpAtTheStartGivesTheSameElements) {

@@ -169,9 +169,15 @@ LammpsSnapshot read_lammps_dump(const std::string& text, const std::string& path
   return *found;
 }
 
-void add_lammps_atoms(Simulation& sim, const LammpsSnapshot& snapshot, const std::string& path) {
+std::unique_ptr<Simulation> simulation_from_lammps(const Scenario& scenario, const LammpsSnapshot& snapshot,
+                                                   const std::string& path) {
+  Scenario empty = scenario;  // the laws and types, without the scenario's own initial state
+  empty.cells.clear();
+  empty.lattices.clear();
+  empty.initial_checkpoint.reset();
+  auto simulation = std::make_unique<Simulation>(std::move(empty));
+  Simulation& sim = *simulation;
   Engine& e = sim.engine();
-  if (e.elements.slots() != 0 || e.cells.size() != 0) throw InputError("the LAMMPS atoms must start an empty state");
   const Scenario& sc = sim.scenario();
   const Box& box = e.config().box;
   auto where = [&](const LammpsAtom& a) { return path + ": atom " + std::to_string(a.id) + " (timestep " + std::to_string(snapshot.timestep) + "): "; };
@@ -220,6 +226,7 @@ void add_lammps_atoms(Simulation& sim, const LammpsSnapshot& snapshot, const std
     if (e.cells.rows[m - 1].elements == 0) e.cells.rows[m - 1].alive = false;
   if (const std::string why = invalid_state(s, e.cells, sc.types.size()); !why.empty())
     throw InputError(path + " (timestep " + std::to_string(snapshot.timestep) + "): " + why);
+  return simulation;
 }
 
 }  // namespace sempp::io

@@ -14,6 +14,7 @@
 // i_phistate d_radius`, the per-atom columns in any order, others ignored; without the last three
 // every atom is a steady SCE at phi 1) becomes the elements and cells of a native state.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,12 +42,14 @@ struct LammpsSnapshot {
 // The snapshot at `timestep` (the last one if none is given). Errors name the file and line.
 LammpsSnapshot read_lammps_dump(const std::string& text, const std::string& path, std::optional<std::uint64_t> timestep = {});
 
-// Adds the snapshot's atoms as the elements (ids kept) and cells (ids kept; cells without atoms
-// are created dead) of `sim`, which must hold none yet. Drags come from the scenario's types (an
-// SCE eta, a nucleus nucleus_drag x eta). An element still ramping keeps its phi and ramps on:
-// polymerizing to max(1, phi), depolymerizing to 1 from above 1 (swelling reverted) or to 0 (its
-// removal); a state loaded as a scenario's [initial] checkpoint completes such ramps at once, as
-// it does for native states.
-void add_lammps_atoms(Simulation& sim, const LammpsSnapshot& snapshot, const std::string& path);
+// A simulation of `scenario` without its own initial state (cells, lattices, initial checkpoint)
+// whose elements (ids kept) and cells (ids kept; cells without atoms are created dead) are the
+// snapshot's atoms. Drags come from the scenario's types (an SCE eta, a nucleus nucleus_drag x
+// eta). An element still ramping keeps its phi and ramps on: polymerizing to max(1, phi),
+// depolymerizing to 1 from above 1 (swelling reverted) or to 0 (its removal); a state loaded as a
+// scenario's [initial] checkpoint completes such ramps at once, as it does for native states.
+// Errors (InputError) name `path`.
+std::unique_ptr<Simulation> simulation_from_lammps(const Scenario& scenario, const LammpsSnapshot& snapshot,
+                                                   const std::string& path);
 
 }  // namespace sempp::io
