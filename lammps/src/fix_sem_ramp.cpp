@@ -19,7 +19,7 @@ constexpr const char* kRemovedGroup = "sem_ramp_removed";
 constexpr int kSteady = 0, kDepolymerizing = 2;  // i_phistate; 1 polymerizing
 }  // namespace
 
-FixSemRamp::FixSemRamp(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
+FixSemRamp::FixSemRamp(LAMMPS* host, int narg, char** arg) : Fix(host, narg, arg) {
   if (narg != 3) fail("expected fix ID all sem/ramp");
   if (igroup != 0) fail("use the group all (every atom's ramp is advanced)");
   comm_forward = 2;  // phi, phi state

@@ -1,6 +1,7 @@
 #include "register.h"
 
 #include "fix_sem_bd.h"
+#include "fix_sem_cycle.h"
 #include "fix_sem_ramp.h"
 #include "force.h"
 #include "lammps.h"
@@ -13,6 +14,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->force->pair_map)["sem"] = &PairSem::create;
   (*lmp->modify->fix_map)["sem/bd"] = &FixSemBd::create;
   (*lmp->modify->fix_map)["sem/ramp"] = &FixSemRamp::create;
+  (*lmp->modify->fix_map)["sem/cycle"] = &FixSemCycle::create;
 }
 
 }  // namespace sempp::lammps

@@ -198,34 +198,37 @@ void count_density(ElementStore& s, const neighbors::VerletList& list, const Box
   }
 }
 
-std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box) {
-  // Serial accumulation in slot order: the same sums for any thread count.
-  std::vector<Vec3> ref(cells), sum(cells);
-  std::vector<std::array<double, 6>> second(cells, std::array<double, 6>{});  // xx yy zz xy xz yz
-  std::vector<Shape> out(cells);
-  for (Slot i = 0; i < s.slots(); ++i) {
-    if (!is_sce(s, i)) continue;
-    const CellId c = s.cell[i];
-    if (out[c].elements == 0) ref[c] = s.position[i];
-    const Vec3 d = separation(box, s.position[i], ref[c]);
-    sum[c] += d;
-    auto& m = second[c];
-    m[0] += d.x * d.x, m[1] += d.y * d.y, m[2] += d.z * d.z, m[3] += d.x * d.y, m[4] += d.x * d.z, m[5] += d.y * d.z;
-    ++out[c].elements;
+namespace {
+
+// Sums of one cell's element positions about its first element, then the fitted shape.
+struct ShapeSums {
+  Vec3 ref{}, sum{};
+  std::array<double, 6> second{};  // xx yy zz xy xz yz
+  std::uint32_t n = 0;
+
+  void add(const Box& box, const Vec3& y) {
+    if (n == 0) ref = y;
+    const Vec3 d = separation(box, y, ref);
+    sum += d;
+    second[0] += d.x * d.x, second[1] += d.y * d.y, second[2] += d.z * d.z;
+    second[3] += d.x * d.y, second[4] += d.x * d.z, second[5] += d.y * d.z;
+    ++n;
   }
-  const int dim = box.dim;
-  for (std::size_t c = 0; c < cells; ++c) {
-    Shape& sh = out[c];
-    if (sh.elements == 0) continue;
-    const double n = sh.elements;
-    const Vec3 mean = (1.0 / n) * sum[c];
-    sh.centroid = box.wrap(ref[c] + mean);
-    if (sh.elements < 2) continue;
-    const auto& m = second[c];
+
+  Shape shape(const Box& box) const {
+    Shape sh;
+    sh.elements = n;
+    if (n == 0) return sh;
+    const double w = n;
+    const Vec3 mean = (1.0 / w) * sum;
+    sh.centroid = box.wrap(ref + mean);
+    if (n < 2) return sh;
+    const auto& m = second;
     Eigen::Matrix3d C;
-    C << m[0] / n - mean.x * mean.x, m[3] / n - mean.x * mean.y, m[4] / n - mean.x * mean.z,
-        m[3] / n - mean.x * mean.y, m[1] / n - mean.y * mean.y, m[5] / n - mean.y * mean.z,
-        m[4] / n - mean.x * mean.z, m[5] / n - mean.y * mean.z, m[2] / n - mean.z * mean.z;
+    C << m[0] / w - mean.x * mean.x, m[3] / w - mean.x * mean.y, m[4] / w - mean.x * mean.z,
+        m[3] / w - mean.x * mean.y, m[1] / w - mean.y * mean.y, m[5] / w - mean.y * mean.z,
+        m[4] / w - mean.x * mean.z, m[5] / w - mean.y * mean.z, m[2] / w - mean.z * mean.z;
+    const int dim = box.dim;
     const Eigen::Index k = dim;  // 2D: the x-y block only
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C.topLeftCorner(k, k));
     const Eigen::VectorXd l = eig.eigenvalues();  // ascending
@@ -233,8 +236,26 @@ std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Bo
     sh.major = {v(0), v(1), dim == 3 ? v(2) : 0.0};
     const double l_min = std::max(l(0), 1e-300), l_max = std::max(l(k - 1), l_min);
     sh.elongation = std::sqrt(l_max / l_min);
+    return sh;
   }
+};
+
+}  // namespace
+
+std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box) {
+  // Serial accumulation in slot order: the same sums for any thread count.
+  std::vector<ShapeSums> sums(cells);
+  for (Slot i = 0; i < s.slots(); ++i)
+    if (is_sce(s, i)) sums[s.cell[i]].add(box, s.position[i]);
+  std::vector<Shape> out(cells);
+  for (std::size_t c = 0; c < cells; ++c) out[c] = sums[c].shape(box);
   return out;
+}
+
+Shape fit_shape(const std::vector<Vec3>& positions, const Box& box) {
+  ShapeSums sums;
+  for (const Vec3& y : positions) sums.add(box, y);
+  return sums.shape(box);
 }
 
 Vec3 orient_like(Vec3 axis, const Vec3& previous) {

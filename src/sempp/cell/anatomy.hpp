@@ -60,6 +60,9 @@ struct Shape {
 // One shape per cell id (SCEs only; periodic images unwrapped about each cell's first element).
 std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box);
 
+// The shape of one cell's SCE positions (images unwrapped about the first), as fit_shapes.
+Shape fit_shape(const std::vector<Vec3>& positions, const Box& box);
+
 // The axis `axis` (sign arbitrary) oriented like `previous` (dot >= 0), so a polarity taken from a
 // shape does not flip between evaluations (Fig. 4: p and p-hat); with no previous direction, the
 // first non-zero component is made positive.

@@ -210,4 +210,19 @@ Cell daughter_of(const Cell& mother) {
   return d;
 }
 
+std::array<Vec3, 2> spindle_forces(const Box& box, const Vec3& centroid, const Pole& a, const Pole& b, const Vec3& axis,
+                                   double f_s, double u0, double r_eq) {
+  const Vec3 ab = box.minimum_image(b.position - a.position);
+  const Vec3 u = norm(ab) > 1e-3 * a.radius ? (1.0 / norm(ab)) * ab : axis;
+  const double L = a.radius + b.radius;
+  const double k = f_s * u0 / r_eq * b.phi / L;  // N/m
+  return {k * box.minimum_image(centroid - 0.5 * L * u - a.position),
+          k * box.minimum_image(centroid + 0.5 * L * u - b.position)};
+}
+
+Vec3 centering_force(const Box& box, const Vec3& centroid, const Vec3& nucleus, double nucleus_radius, double f_c,
+                     double u0, double r_eq) {
+  return f_c * u0 / (r_eq * nucleus_radius) * box.minimum_image(centroid - nucleus);
+}
+
 }  // namespace sempp::cell

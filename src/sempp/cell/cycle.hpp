@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sempp/core/box.hpp"
 #include "sempp/core/cell_table.hpp"
 #include "sempp/core/vec.hpp"
 #include "sempp/integrate/rng.hpp"
@@ -71,6 +72,21 @@ std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std:
 // to any common point.
 void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link,
                     std::array<std::size_t, 2> keep = {SIZE_MAX, SIZE_MAX});
+
+// The nuclei's drive (docs/model.md), shared by the native process and fix sem/cycle:
+//  - M1 and M2: the two nuclei a, b are the poles of the mitotic spindle, held at y_c -+ (L/2) u
+//    about the body's SCE centroid y_c, L = R_a + R_b, u the unit vector a -> b (`axis` while the
+//    poles coincide, |ab| <= 1e-3 R_a): F_k = f_s (u0/r_eq) phi_b (target_k - y_k) / L;
+//  - other phases: F = f_c (u0/r_eq) (y_c - y_n) / R_n holds the nucleus at the centroid.
+// Differences are minimum images in `box`.
+struct Pole {
+  Vec3 position;
+  double radius, phi;
+};
+std::array<Vec3, 2> spindle_forces(const Box& box, const Vec3& centroid, const Pole& a, const Pole& b, const Vec3& axis,
+                                   double f_s, double u0, double r_eq);
+Vec3 centering_force(const Box& box, const Vec3& centroid, const Vec3& nucleus, double nucleus_radius, double f_c,
+                     double u0, double r_eq);
 
 // What a daughter inherits from its mother at cytokinesis, declared in one place:
 //   type       the mother's (the daughter is the same kind of cell)

@@ -28,8 +28,10 @@ PhaseAction action_of(const std::string& name) {
   return PhaseAction::Rest;
 }
 
+}  // namespace
+
 // The cycle of [processes.cell_cycle]: parallel lists phases / actions / mean / sd / next.
-cell::CycleModel cycle_model(const ProcessConfig& c) {
+cell::CycleModel cell_cycle_model(const ProcessConfig& c) {
   const std::string where = "processes.cell_cycle";
   const auto& names = std::get<std::vector<std::string>>(c.at("phases"));
   const auto& actions = std::get<std::vector<std::string>>(c.at("actions"));
@@ -55,10 +57,12 @@ cell::CycleModel cycle_model(const ProcessConfig& c) {
   return m;
 }
 
+namespace {
+
 class CellCycle final : public Process {
  public:
   CellCycle(const ProcessConfig& c, Simulation& sim)
-      : model_(cycle_model(c)),
+      : model_(cell_cycle_model(c)),
         types_(acting_types(c, sim.scenario(), "cell_cycle")),
         swelling_(config_number(c, "swelling", 1.1)),
         centre_fraction_(config_number(c, "growth_centre_fraction", 1.0)),
@@ -291,17 +295,14 @@ class CellCycle final : public Process {
         const auto a = poles.find(tr.first_nucleus), b = poles.find(tr.second_nucleus);
         if (a == poles.end() || b == poles.end()) continue;
         const Slot na = a->second, nb = b->second;
-        const Vec3 ab = box.minimum_image(s.position[nb] - s.position[na]);
-        const Vec3 u = norm(ab) > 1e-3 * s.radius[na] ? (1.0 / norm(ab)) * ab : tr.spindle_axis;
-        const double L = s.radius[na] + s.radius[nb];
-        const double k = spindle_ * p.u0 / p.r_eq * s.phi[nb] / L;  // N/m
-        const Vec3 fa = k * box.minimum_image(centroid - 0.5 * L * u - s.position[na]);
-        const Vec3 fb = k * box.minimum_image(centroid + 0.5 * L * u - s.position[nb]);
+        const auto [fa, fb] = cell::spindle_forces(box, centroid, {s.position[na], s.radius[na], s.phi[na]},
+                                                   {s.position[nb], s.radius[nb], s.phi[nb]}, tr.spindle_axis,
+                                                   spindle_, p.u0, p.r_eq);
         e.set_external_force(na, fa), e.set_external_force(nb, fb);
         total[c] += fa + fb;
       } else if (centering_ > 0.0 && body[c] == c) {
         const Slot n = nucleus[c];
-        const Vec3 f = centering_ * p.u0 / (p.r_eq * s.radius[n]) * box.minimum_image(centroid - s.position[n]);
+        const Vec3 f = cell::centering_force(box, centroid, s.position[n], s.radius[n], centering_, p.u0, p.r_eq);
         e.set_external_force(n, f);
         total[c] += f;
       }

@@ -1,0 +1,98 @@
+#pragma once
+// fix ID all sem/cycle FILE: the cell cycle of FILE's [processes.cell_cycle] (Sec. 4.3, the
+// native cell_cycle process) under LAMMPS, safe under domain decomposition:
+//  - each cell (molecule m, cell id m - 1) has a home rank, id mod P, which alone keeps its timer:
+//    phase, phase end (durations drawn from the native keys, so the same as the native run's),
+//    growth progress, the spindle's nuclei;
+//  - on a step with an event (growth insertion or phase end; the homes agree on the next one with
+//    one MPI_Allreduce and force a reneighbor there), the atoms of the cells concerned go to their
+//    homes, which decide what happens (the parent of a copy, the spindle axis, the split by
+//    cell::split_mother); the decisions go to every rank (Allgatherv, sorted by cell, so new atom
+//    ids and cell ids do not depend on the rank count), which apply them to their own atoms and
+//    insert the new atoms with Atom::data_atoms (each rank keeps those in its subdomain);
+//  - every 0.05 s the homes compute the nuclei's drive (cell::spindle_forces, centering_force) from
+//    the cells' SCE centroids and send it back; it is added to the forces every step;
+//  - the cost per event and per refresh follows the cells involved and the ranks holding their
+//    atoms, not cells x ranks.
+// Needs fix sem/ramp (the ramps it starts), the property/atom columns of sem/ramp, d_radius > 0 on
+// each cycling cell's nucleus, and the atom map (atom_style molecular has one). Not supported:
+// growth_centre_fraction < 1, restart files (the cycle starts anew at the first run after the fix
+// is defined; later runs continue it).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fix.h"
+#include "sempp/cell/cycle.hpp"
+#include "sempp/potentials/scaling.hpp"
+
+namespace sempp::lammps {
+
+class FixSemCycle : public LAMMPS_NS::Fix {
+ public:
+  FixSemCycle(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
+  ~FixSemCycle() override;
+
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void pre_exchange() override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double*) override;
+  int unpack_exchange(int, double*) override;
+
+  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemCycle(lmp, narg, arg); }
+
+  // One cell's cycle, on its home rank (trivially copyable: it travels to a daughter's home).
+  struct Timer {
+    std::int32_t phase = -1;  // -1: the cycle begins at the next event step
+    std::uint32_t entries = 0;
+    double start = 0.0, duration = 0.0;
+    std::uint32_t insertions = 0, grown = 0;
+    std::int64_t first_nucleus = 0, second_nucleus = 0;  // atom ids of the spindle poles (0: none)
+    double axis[3] = {0.0, 0.0, 0.0};                    // spindle axis drawn at M1
+    double born = 0.0;
+    std::uint32_t generation = 0;
+  };
+
+ private:
+  [[noreturn]] void fail(const std::string& message);
+  void bind_columns();
+  double now() const;
+  int home(int cell) const { return cell % nprocs_; }
+  int body(int cell) const;
+  void start_cycle();
+  void process_events(double t);
+  void refresh_drive();
+  void schedule_next_event();
+
+  cell::CycleModel model_;
+  std::vector<bool> types_;                        // atom type - 1 -> cycles
+  std::vector<potentials::ScaledParams> scaled_;   // per atom type - 1
+  double swelling_ = 1.1, spindle_ = 100.0, centering_ = 100.0, min_daughter_ = 0.4;
+  bool to_type_ = false;                // growth_target = type
+  std::vector<std::uint32_t> reference_;  // per atom type - 1: SCEs of the type's first cell at the start
+  std::uint64_t seed_ = 1;
+  int dim_ = 3, nprocs_ = 1, me_ = 0;
+
+  std::map<int, Timer> timers_;  // cell id -> timer, for the cells this rank is home to
+  std::map<int, int> body_of_;   // daughter -> mother while the pair is in cytokinesis (every rank)
+  std::int64_t max_tag_ = 0;     // largest atom id ever used (every rank)
+  int max_cell_ = -1;            // largest cell id (every rank)
+  bool started_ = false;
+  LAMMPS_NS::bigint next_event_ = -1;
+  double divisions_ = 0.0, inserted_ = 0.0;
+
+  double** drive_ = nullptr;  // per local atom: the nuclei's drive force (N), held between refreshes
+  double *phi_ = nullptr, *radius_ = nullptr, *from_ = nullptr, *to_ = nullptr, *ramp_start_ = nullptr,
+         *ramp_duration_ = nullptr;
+  int* state_ = nullptr;
+};
+
+}  // namespace sempp::lammps
