@@ -49,7 +49,7 @@ class Examples(unittest.TestCase):
         # 160 s of the cycle: the founder and its daughter divide again (3 divisions by then).
         atoms, loops, log = self.run_example(
             "colony", "colony.toml", "in.colony",
-            ["--state", "prep/checkpoint/state.ckpt", "--pad", "1e-4", "-o", "colony.data"],
+            ["--state", "prep/checkpoint/state.ckpt", "--pad", "2e-4", "-o", "colony.data"],
             prepare=["run", "colony.toml", "--out", "prep", "--threads", "1"], extra=["-var", "steps", "160000"])
         self.assertEqual(loops[-1][0], "160000")
         last = re.findall(r"^\s*160000\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s*$", log, re.M)
