@@ -4,17 +4,18 @@
 // brownian_displacement. The noise is keyed by (seed, step, atom id - 1), so a run gives the same
 // trajectory on any number of ranks, and the native engine's from the same state and step.
 // Atoms with d_radius > 0 (fix property/atom) are nuclei: drag nucleus_drag x eta.
+#include <memory>
 #include <string>
-#include <vector>
 
+#include "atom.h"
 #include "fix.h"
-#include "sempp/integrate/brownian.hpp"
+#include "scenario_dynamics.hpp"
 
 namespace sempp::lammps {
 
 class FixSemBd : public LAMMPS_NS::Fix {
  public:
-  FixSemBd(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
+  FixSemBd(LAMMPS_NS::LAMMPS* host, int narg, char** arg);
 
   int setmask() override;
   void init() override;
@@ -25,12 +26,11 @@ class FixSemBd : public LAMMPS_NS::Fix {
  private:
   [[noreturn]] void fail(const std::string& message);
 
-  Noise noise_{};
-  std::uint64_t seed_ = 1;
-  int dim_ = 3;
-  std::vector<double> sce_drag_;      // eta of an SCE, per cell type (N s/m)
-  std::vector<double> nucleus_drag_;  // eta of a nucleus, per cell type
-  const double* radius_ = nullptr;
+  std::unique_ptr<ScenarioDynamics> dynamics_;
 };
+
+// d_radius of fix property/atom (nuclei: > 0), or null without it. Look it up when used: the
+// column moves when atoms are inserted (fix sem/cycle) and the arrays grow.
+const double* nucleus_radius(LAMMPS_NS::Atom* atom);
 
 }  // namespace sempp::lammps

@@ -101,9 +101,7 @@ FixSemCycle::FixSemCycle(LAMMPS* host, int narg, char** arg) : Fix(host, narg, a
   if (igroup != 0) fail("use the group all (cells are molecules of any group)");
   try {  // LAMMPS has no exceptions: every sempp error becomes a LAMMPS error here
     const Scenario sc = io::load_scenario(arg[3]).scenario;
-    const auto it = sc.processes.find("cell_cycle");
-    if (it == sc.processes.end()) fail(std::string(arg[3]) + " has no [processes.cell_cycle] table");
-    const ProcessConfig& c = it->second;
+    const ProcessConfig& c = sc.processes.at("cell_cycle");  // defaults where FILE has no table
     model_ = cell_cycle_model(c);
     types_ = acting_types(c, sc, "cell_cycle");
     scaled_ = scaled_parameters(sc);

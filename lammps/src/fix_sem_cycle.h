@@ -49,6 +49,8 @@ class FixSemCycle : public LAMMPS_NS::Fix {
 
   static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemCycle(lmp, narg, arg); }
 
+  double swelling() const { return swelling_; }  // phi_s: pair_style sem's reach covers it
+
   // One cell's cycle, on its home rank (trivially copyable: it travels to a daughter's home).
   struct Timer {
     std::int32_t phase = -1;  // -1: the cycle begins at the next event step

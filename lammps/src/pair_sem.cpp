@@ -6,8 +6,11 @@
 
 #include "atom.h"
 #include "error.h"
+#include "fix_sem_bd.h"
+#include "fix_sem_cycle.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "sempp/forces/pair_resolve.hpp"
 #include "sempp/io/scenario_file.hpp"
@@ -18,7 +21,7 @@ namespace sempp::lammps {
 
 using namespace LAMMPS_NS;
 
-PairSem::PairSem(LAMMPS* lmp) : Pair(lmp) {
+PairSem::PairSem(LAMMPS* host) : Pair(host) {
   single_enable = 0;
   restartinfo = 0;
   one_coeff = 1;
@@ -64,20 +67,28 @@ void PairSem::coeff(int narg, char** arg) {
     for (int j = i; j <= atom->ntypes; ++j) setflag[i][j] = 1;
 }
 
-void PairSem::init_style() {
-  if (!atom->molecule_flag) fail("needs molecule ids (the cell of each element): use an atom style with molecules");
+void PairSem::bind_columns() {
   int flag = 0, cols = 0;
   const int iphi = atom->find_custom("phi", flag, cols);
   phi_ = iphi >= 0 && flag == 1 && cols == 0 ? atom->dvector[iphi] : nullptr;
   const int istate = atom->find_custom("phistate", flag, cols);
   phi_state_ = istate >= 0 && flag == 0 && cols == 0 ? atom->ivector[istate] : nullptr;
-  const int irad = atom->find_custom("radius", flag, cols);
-  radius_ = irad >= 0 && flag == 1 && cols == 0 ? atom->dvector[irad] : nullptr;
+  radius_ = nucleus_radius(atom);
+}
+
+void PairSem::init_style() {
+  if (!atom->molecule_flag) fail("needs molecule ids (the cell of each element): use an atom style with molecules");
+  bind_columns();
+  int flag = 0, cols = 0;
   const int ito = atom->find_custom("ramp_to", flag, cols);
   const double* ramp_to = ito >= 0 && flag == 1 && cols == 0 ? atom->dvector[ito] : nullptr;
   // The range of the farthest-reaching pair present: phi above 1 (swelling, with the native lists'
-  // cap; a ramp's target included, fix sem/ramp) and the largest nucleus extend it.
-  double local[2] = {1.0, 0.0};  // max phi cap, max nucleus radius
+  // cap; a ramp's target included, fix sem/ramp; the swelling of fix sem/cycle) and the largest
+  // nucleus extend it.
+  double swelling = 1.0;
+  for (int k = 0; k < modify->nfix; ++k)
+    if (const auto* cycle = dynamic_cast<const FixSemCycle*>(modify->fix[k])) swelling = std::max(swelling, cycle->swelling());
+  double local[2] = {neighbors::phi_cap(swelling), 0.0};  // max phi cap, max nucleus radius
   for (int i = 0; i < atom->nlocal; ++i) {
     if (phi_) local[0] = std::max(local[0], neighbors::phi_cap(phi_[i]));
     if (phi_state_ && ramp_to && phi_state_[i] != 0) local[0] = std::max(local[0], neighbors::phi_cap(ramp_to[i]));
@@ -102,6 +113,7 @@ double PairSem::init_one(int, int) { return reach_; }
 
 void PairSem::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
+  bind_columns();
   double** x = atom->x;
   double** f = atom->f;
   const int* type = atom->type;

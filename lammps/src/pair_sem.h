@@ -11,7 +11,8 @@
 // cell: two atoms of one molecule interact by the intra-cell law, others by the inter-cell law.
 // Per-atom phi (default 1), phi state (0 steady, 1 polymerizing, 2 depolymerizing) and nucleus
 // radius (> 0: a nucleus element) come from property/atom vectors d_phi, i_phistate, d_radius
-// when they exist. Units: `units si` (m, J, N), like the scenario.
+// when they exist. The reach covers the phi of the atoms present (and the targets of their ramps),
+// the largest nucleus, and the swelling fix sem/cycle will apply. Units: `units si` (m, J, N).
 #include <string>
 #include <vector>
 
@@ -22,7 +23,7 @@ namespace sempp::lammps {
 
 class PairSem : public LAMMPS_NS::Pair {
  public:
-  explicit PairSem(LAMMPS_NS::LAMMPS* lmp);
+  explicit PairSem(LAMMPS_NS::LAMMPS* host);
   ~PairSem() override;
 
   void compute(int eflag, int vflag) override;
@@ -36,7 +37,9 @@ class PairSem : public LAMMPS_NS::Pair {
  private:
   void allocate();
   [[noreturn]] void fail(const std::string& message);
-  // Per-atom property vectors (nullptr when absent).
+  void bind_columns();
+  // Per-atom property vectors (nullptr when absent); looked up again at each compute, since
+  // they move when the per-atom arrays grow.
   const double* phi_ = nullptr;
   const int* phi_state_ = nullptr;
   const double* radius_ = nullptr;

@@ -2,6 +2,7 @@
 
 #include "fix_sem_bd.h"
 #include "fix_sem_cycle.h"
+#include "fix_sem_plate.h"
 #include "fix_sem_ramp.h"
 #include "force.h"
 #include "lammps.h"
@@ -15,6 +16,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/bd"] = &FixSemBd::create;
   (*lmp->modify->fix_map)["sem/ramp"] = &FixSemRamp::create;
   (*lmp->modify->fix_map)["sem/cycle"] = &FixSemCycle::create;
+  (*lmp->modify->fix_map)["sem/plate"] = &FixSemPlate::create;
 }
 
 }  // namespace sempp::lammps

@@ -344,9 +344,9 @@ TEST(FromLammps, BadDumpsNameTheFileLineAndWhatWasExpected) {
 // fix sem/cycle: a colony grows and divides under LAMMPS. Checked: atoms are conserved (every atom
 // is an initial one or one the fix inserted, ids unique), every cell has one or two nuclei, 1 and N
 // ranks give the same atoms (ids, cells, phi states; positions to round-off amplified by the
-// dynamics: measured 2e-14 r_eq after 250 steps, growing about tenfold every 300 steps, 6e-6 r_eq
-// at 3000), and the cycle itself (phase durations keyed by cell id, daughters' ids) is the native
-// process's: the same divisions and the same cells in each phase at the end.
+// dynamics: measured 1e-14 r_eq after 250 steps, 8e-12 at 1000, 5e-9 at 2000, 1e-6 at 3000), and
+// the cycle itself (phase durations keyed by cell id, daughters' ids) is the native process's: the
+// same divisions and the same cells in each phase at the end.
 const char* kColony = R"([system]
 dimension = 3
 temperature = 298.0
