@@ -78,6 +78,7 @@ set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS 
 if(SEMPP_LAMMPS)
   add_executable(test_lammps_pair lammps/test_pair_sem.cpp)
   target_link_libraries(test_lammps_pair PRIVATE sempp_lammps_styles GTest::gtest)
+  target_compile_definitions(test_lammps_pair PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(np 1 2)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lammps_np${np})
     add_test(NAME lammps_pair_forces_np${np}

@@ -59,6 +59,24 @@ class Examples(unittest.TestCase):
         self.assertEqual(cells, 1 + divisions)
         self.assertGreaterEqual(divisions, 3)
 
+    def test_creep(self):
+        # Shortened as tests/cli/test_creep.py: 300 elements, 30 s of preparation, 1 + 3 + 2 s at 1e-3 s.
+        short = ["--set", "cell_types.cell.elements=300", "--set", "stages.grow.duration=20",
+                 "--set", "stages.relax.duration=10", "--set", "output.frames=false"]
+        _, loops, log = self.run_example(
+            "creep", "prep/scenario.toml", "in.creep",
+            ["--state", "prep/checkpoint/state.ckpt", "-o", "creep.data"],
+            prepare=["run", "creep.toml", "--out", "prep", "--threads", "1"] + short,
+            extra=["-var", "start", "30000", "-var", "dt", "1e-3", "-var", "tag_steps", "1000",
+                   "-var", "load_steps", "3000", "-var", "recover_steps", "2000", "-var", "layer", "2e-6"])
+        self.assertEqual([n for n, _ in loops], ["1000", "3000", "2000"])
+        strain = {int(step): float(e) for step, e in
+                  re.findall(r"^\s*(\d+)\s+\S+\s+\S+\s+(\S+)\s+\S+\s+\S+\s*$", log, re.M)}
+        load1, load2, load3, end = strain[32000], strain[33000], strain[34000], strain[36000]
+        self.assertGreater(load3, 0.005)                       # it creeps under the load ...
+        self.assertGreater(load2 - load1, load3 - load2)       # ... at a falling rate
+        self.assertLess(end, 0.5 * load3)                      # and recovers without it
+
 
 if __name__ == "__main__":
     SEMPP, SEMPP_LAMMPS, SOURCE = sys.argv[1:4]
