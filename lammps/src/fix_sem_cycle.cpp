@@ -179,7 +179,10 @@ int FixSemCycle::body(int cell) const {
 // The first run: every home learns its cells (molecules of cycling types) and the largest ids;
 // the cycle begins at the run's first step, as the native process at its stage's start.
 void FixSemCycle::setup(int) {
-  if (started_) return;
+  if (started_) {
+    schedule_next_event();
+    return;
+  }
   started_ = true;
   bind_columns();
   struct Count {

@@ -17,7 +17,8 @@
 // Needs fix sem/ramp (the ramps it starts), the property/atom columns of sem/ramp, d_radius > 0 on
 // each cycling cell's nucleus, and the atom map (atom_style molecular has one). Not supported:
 // growth_centre_fraction < 1, restart files (the cycle starts anew at the first run after the fix
-// is defined; later runs continue it).
+// is defined; later runs continue it). Its clock is t = (step - 1) dt, as fix sem/ramp's: keep the
+// step count running and dt fixed.
 #include <cstdint>
 #include <map>
 #include <string>

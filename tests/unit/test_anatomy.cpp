@@ -11,6 +11,8 @@
 #include "../support/cells.hpp"
 #include "../support/random_system.hpp"
 #include "sempp/cell/anatomy.hpp"
+#include "sempp/core/error.hpp"
+#include "sempp/forces/pair_resolve.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/sim/simulation.hpp"
 
@@ -355,6 +357,36 @@ StageDef stage(std::string name, double duration, std::vector<std::string> proce
 }
 
 }  // namespace
+
+// nucleus_strength scales u0 of the nucleus law with the elements of its own cell only: the force
+// at every distance is that factor times the strength-1 force (reference: the law evaluated
+// directly with u0 scaled), and a nucleus meets other cells by the unchanged inter-cell law.
+TEST(Nucleus, StrengthScalesTheLawWithinItsCellOnly) {
+  const double r_eq = 1e-6, radius = 3e-6;
+  TypeLaws base{{1e-18, r_eq, 2.0, 2.0}, {0.4e-18, r_eq, 2.0, 2.0}};
+  TypeLaws strong = base;
+  strong.nucleus_strength = 3.0;
+  const PairTable one({base}), three({strong});
+  const PairMember nucleus{0, 0, ElementKind::Nucleus, 1.0, PhiState::Steady, radius};
+  const PairMember own{0, 0, ElementKind::Sce, 1.0, PhiState::Steady, 0.0};
+  const PairMember other{1, 0, ElementKind::Sce, 1.0, PhiState::Steady, 0.0};
+  potentials::MorseParams scaled = base.intra;
+  scaled.u0 *= 3.0;
+  const potentials::MorseLaw reference = potentials::MorseLaw::from(scaled);
+  const potentials::NucleusShift shift{radius - r_eq, 0.5 * r_eq};
+  for (double r = radius - 0.8 * r_eq; r < radius + 2.4 * r_eq; r += 0.05 * r_eq) {
+    const double f1 = pair_force_over_r(resolve_pair(one, nucleus, own), r * r);
+    const double f3 = pair_force_over_r(resolve_pair(three, nucleus, own), r * r);
+    EXPECT_NEAR(f3, potentials::nucleus_force_over_r(reference, shift, r * r, 1.0), 1e-12 * std::abs(f3)) << r;
+    EXPECT_NEAR(f3, 3.0 * f1, 1e-12 * std::abs(f3)) << r;
+    EXPECT_EQ(pair_force_over_r(resolve_pair(three, nucleus, other), r * r),
+              pair_force_over_r(resolve_pair(one, nucleus, other), r * r)) << r;
+  }
+  EXPECT_EQ(pair_cutoff(resolve_pair(three, nucleus, own)), pair_cutoff(resolve_pair(one, nucleus, own)));
+  TypeLaws bad = base;
+  bad.nucleus_strength = 0.0;
+  EXPECT_THROW(PairTable({bad}), InputError);
+}
 
 TEST(Nucleus, InsertedNucleusKeepsElementsOutAndTheyGatherAtItsRadius) {
   for (auto [dim, fraction] : {std::pair{2, 0.05}, std::pair{2, 0.1}, std::pair{2, 0.2}, std::pair{3, 0.1},

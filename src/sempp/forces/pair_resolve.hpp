@@ -38,6 +38,7 @@ inline ResolvedPair resolve_pair(const PairTable& pt, const PairMember& a, const
     const double radius_sum = (na ? a.radius : 0.0) + (nb ? b.radius : 0.0);
     // SCE-nucleus: n_sft = R - r_eq; nucleus-nucleus: R_a + R_b - r_eq (contact at R_a + R_b).
     const int owner = na ? a.type : b.type;
+    if (a.cell == b.cell) p.law = &pt.nucleus_law(owner);
     p.shift = {radius_sum - p.law->r_eq, pt.nucleus_r_min(owner) * p.law->r_eq};
   } else {
     p.depolymerizing = a.phi_state == PhiState::Depolymerizing || b.phi_state == PhiState::Depolymerizing;

@@ -26,6 +26,11 @@ PairTable::PairTable(const std::vector<TypeLaws>& types,
     require(types[t].nucleus_r_min > 0.0 && types[t].nucleus_r_min < 1.0, "nucleus r_min / r_eq", "in (0, 1)",
             types[t].nucleus_r_min);
     r_min_.push_back(types[t].nucleus_r_min);
+    require(types[t].nucleus_strength > 0.0 && std::isfinite(types[t].nucleus_strength), "nucleus strength", "> 0",
+            types[t].nucleus_strength);
+    potentials::MorseParams nucleus = types[t].intra;
+    nucleus.u0 *= types[t].nucleus_strength;
+    nucleus_laws_.push_back(potentials::MorseLaw::from(nucleus));
   }
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {

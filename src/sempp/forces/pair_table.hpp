@@ -21,6 +21,7 @@ struct TypeLaws {
   potentials::MorseParams intra;  // same cell
   potentials::MorseParams inter;  // other cells of the same type
   double nucleus_r_min = 0.5;     // r_min / r_eq of the nucleus law (Eq. 15), in (0, 1)
+  double nucleus_strength = 1.0;  // u0 of the nucleus law within the cell / the intra law's u0, > 0
 };
 
 class PairTable {
@@ -49,12 +50,16 @@ class PairTable {
 
   // r_min / r_eq of the nucleus law of a type (Eq. 15).
   double nucleus_r_min(int t) const { return r_min_[t]; }
+  // The law a nucleus of type t follows with the elements of its own cell (Eq. 15): the intra law
+  // with u0 times nucleus_strength.
+  const potentials::MorseLaw& nucleus_law(int t) const { return nucleus_laws_[t]; }
 
  private:
   int ntypes_ = 0;
   std::vector<potentials::MorseLaw> laws_;
   std::vector<double> reach_;
   std::vector<double> r_min_;
+  std::vector<potentials::MorseLaw> nucleus_laws_;
   double max_reach_ = 0.0;
 };
 

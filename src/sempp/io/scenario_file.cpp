@@ -385,6 +385,7 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
     if (!t.contains("inter_alpha")) t.insert("inter_alpha", ct.alpha);
     ct.inter_alpha = num(t, "inter_alpha");
     ct.cutoff = num(t, "cutoff"), ct.nucleus_drag = num(t, "nucleus_drag"), ct.nucleus_r_min = num(t, "nucleus_r_min");
+    ct.nucleus_strength = num(t, "nucleus_strength");
     const double alpha_max = 2.0 * std::exp(ct.rho);
     if (ct.alpha >= alpha_max) r.fail(at + ".alpha", "must be < 2 e^rho = " + format_double(alpha_max) + " for rho = " + format_double(ct.rho));
     if (ct.inter_alpha >= alpha_max) r.fail(at + ".inter_alpha", "must be < 2 e^rho = " + format_double(alpha_max));

@@ -43,6 +43,7 @@ struct CellTypeDef {
   double cutoff = 2.5;          // r_c / r_eq
   double nucleus_drag = 50.0;   // nucleus drag / element drag
   double nucleus_r_min = 0.5;   // r_min / r_eq
+  double nucleus_strength = 1.0;  // u0 of the nucleus law in its cell / the intra law's u0
 };
 
 struct HeterotypicDef {

@@ -70,6 +70,8 @@ Schema build() {
   b.number("cell_types.*.cutoff", "r_eq", 2.5, 0, kInf, "cutoff r_c of both laws", true);
   b.number("cell_types.*.nucleus_drag", "", 50.0, 0, kInf, "drag of a nucleus element / drag of an SCE", true);
   b.number("cell_types.*.nucleus_r_min", "r_eq", 0.5, 0, 1, "r_min of the nucleus law (Eq. 15)", true, true);
+  b.number("cell_types.*.nucleus_strength", "", 1.0, 0, kInf,
+           "u0 of the nucleus law with its own cell's elements / the intra-cell u0 (1: the paper's same parameters)", true);
 
   b.table(K::Array, "heterotypic", "Inter-cell law between two different types, replacing the mixing rule.");
   b.key("heterotypic[].types", ValueKind::Strings, "", "the two cell type names").required = true;

@@ -62,6 +62,7 @@ PairTable pair_table(const Scenario& s, const std::vector<potentials::ScaledPara
     l.intra = {intra * p.u0, p.r_eq, t.rho, t.alpha, t.cutoff};
     l.inter = {inter * t.inter_strength * p.u0, p.r_eq, t.rho, t.inter_alpha, t.cutoff};
     l.nucleus_r_min = t.nucleus_r_min;
+    l.nucleus_strength = t.nucleus_strength;
     laws.push_back(l);
   }
   std::map<std::pair<int, int>, potentials::MorseParams> hetero;
