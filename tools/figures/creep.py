@@ -8,8 +8,8 @@ reported by the run's `flowing`, rupture).
 
     tools/figures/creep.py OUT.png KEY SUMMARY[=LABEL]... [--title TEXT]
 
-KEY is the varied key (a column of summary.csv). Curves of the second and later summaries are
-dashed, dotted, ..."""
+KEY is the varied key (a column of summary.csv; a summary without it is one curve, e.g. a control).
+Curves of the second and later summaries are dashed, dotted, ..."""
 import argparse
 import csv
 import math
@@ -26,11 +26,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def curves(summary, key):
-    """{value: rows} with rows the dicts of summary.csv (floats) in time order."""
+    """{value: rows} with rows the dicts of summary.csv (floats) in time order; a summary without
+    the column KEY (an ensemble that varied something else, or nothing) is one curve, value "-"."""
     out = {}
     with open(summary, newline="") as fh:
         for row in csv.DictReader(fh):
-            out.setdefault(row[key], []).append({k: float(v) for k, v in row.items() if k != key})
+            value = row.get(key, "-")
+            out.setdefault(value, []).append({k: float(v) for k, v in row.items() if k != key and v != "" and
+                                              not k.startswith("processes.")})
     return out
 
 

@@ -4,7 +4,7 @@ variation against signaling time, from DIR/summary.csv of `sempp ensemble`.
 
     tools/figures/juxtacrine.py DIR/summary.csv KEY OUT.png [--stage K] [--title TEXT]
 
-KEY is the varied key (a column of summary.csv); --stage keeps the rows of that stage only (the
+KEY is the varied key (a column of summary.csv; without it, one curve); --stage keeps the rows of that stage only (the
 signaling stage of a multi-stage scenario)."""
 import argparse
 import csv
@@ -27,7 +27,7 @@ def series(summary, key, stage):
         for row in csv.DictReader(fh):
             if stage is not None and round(float(row["stage_mean"])) != stage:
                 continue
-            t, m, s = out.setdefault(row[key], ([], [], []))
+            t, m, s = out.setdefault(row.get(key, "-"), ([], [], []))
             t.append(float(row["signal_time_mean"]))
             m.append(float(row["intensity_mean"]))
             s.append(float(row["intensity_sd"]))
@@ -48,7 +48,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     columns = []
     for value, (t, m, s) in data.items():
-        ax.plot(t, m, label=f"{a.key.split('.')[-1]} = {value}")
+        ax.plot(t, m, label=f"{a.key.split('.')[-1]} = {value}" if value != "-" else "mean of the replicas")
         columns += [(f"signal_time_{value}", t), (f"intensity_mean_{value}", m), (f"intensity_sd_{value}", s)]
     ax.set_xlabel("signaling time (min)")
     ax.set_ylabel("patterning intensity I (molecules)")
