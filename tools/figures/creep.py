@@ -140,7 +140,7 @@ def main():
             t, s = [p[0] for p in pts], [p[1] for p in pts]
             colour = colors.setdefault(value, f"C{len(colors) % 10}")
             ax.plot(t, s, styles[k % len(styles)], color=colour, lw=1.2,
-                    label=f"{label}: {a.key.split('.')[-1]} = {value}")
+                    label=f"{label}: {a.key.split('.')[-1]} = {value}" if value != "-" else label)
             columns += [(f"{label}_{value}_time", t), (f"{label}_{value}_strain", s)]
             r = stats["rupture"]
             response = f"rupture at {r:.2f} s" if r is not None else "plastic flow" if stats["flowing"] else "creep"
