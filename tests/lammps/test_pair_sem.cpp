@@ -3,7 +3,9 @@
 // polymerizing, depolymerizing and swollen) is written as a LAMMPS data file.
 //  - pair_style sem: every element's force within 1e-12 of the sum of its pair-force magnitudes;
 //  - fix sem/bd: 2000 thermal Brownian steps follow the native trajectory (same noise keys) to
-//    round-off, which also makes the 1- and 2-rank trajectories equal.
+//    round-off, which also makes the 1- and 2-rank trajectories equal;
+//  - fix sem/ramp, sempp from-lammps, fix sem/cycle (a growing colony) and fix sem/plate (the creep
+//    test): see each test.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
