@@ -226,14 +226,18 @@ void FixSemCycle::setup(int) {
   schedule_next_event();
 }
 
+// Growth (I) inserts n copies, one every T_I / n from the phase start.
+double FixSemCycle::copy_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.insertions); }
+
+double FixSemCycle::next_copy(const Timer& tr) const {
+  const bool growing = tr.phase >= 0 && model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions;
+  return growing ? tr.start + tr.grown * copy_interval(tr) : std::numeric_limits<double>::infinity();
+}
+
 void FixSemCycle::schedule_next_event() {
   const double dt = update->dt;
   double t_next = std::numeric_limits<double>::infinity();
-  for (const auto& [c, tr] : timers_) {
-    t_next = std::min(t_next, tr.start + tr.duration);
-    if (tr.phase >= 0 && model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions)
-      t_next = std::min(t_next, tr.start + tr.grown * (tr.duration / std::max<std::uint32_t>(1, tr.insertions)));
-  }
+  for (const auto& [c, tr] : timers_) t_next = std::min({t_next, tr.start + tr.duration, next_copy(tr)});
   bigint step = std::numeric_limits<bigint>::max();
   if (std::isfinite(t_next)) {  // the first step n with t = (n - 1) dt >= t_next - 1e-9
     step = std::max<bigint>(update->ntimestep + 1, static_cast<bigint>(std::ceil((t_next - 1e-9) / dt)) + 1);
@@ -258,12 +262,8 @@ void FixSemCycle::process_events(double t) {
   const Box box = open_box(dim_);
   // 1. The homes' due cells; every rank sends the atoms of those cells to their homes.
   std::vector<int> due_here;
-  for (const auto& [c, tr] : timers_) {
-    const bool grows = tr.phase >= 0 && model_.phases[tr.phase].action == PhaseAction::Grow &&
-                       tr.grown < tr.insertions &&
-                       t >= tr.start + tr.grown * (tr.duration / std::max<std::uint32_t>(1, tr.insertions)) - 1e-9;
-    if (grows || t >= tr.start + tr.duration - 1e-9) due_here.push_back(c);
-  }
+  for (const auto& [c, tr] : timers_)
+    if (t >= next_copy(tr) - 1e-9 || t >= tr.start + tr.duration - 1e-9) due_here.push_back(c);
   std::vector<int> due = gather_to_all(world, due_here);
   std::sort(due.begin(), due.end());
   std::vector<std::vector<CellAtom>> outbox(nprocs_);
@@ -294,9 +294,7 @@ void FixSemCycle::process_events(double t) {
       insertions.push_back(in);
     };
     // Growth (I): a random SCE not being removed is duplicated at its position, phi over T_I / n.
-    const double interval = tr.duration / std::max<std::uint32_t>(1, tr.insertions);
-    if (tr.phase >= 0 && model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions &&
-        t >= tr.start + tr.grown * interval - 1e-9) {
+    if (t >= next_copy(tr) - 1e-9) {
       std::vector<const CellAtom*> pool;
       for (const CellAtom& a : atoms)
         if (a.radius <= 0.0 && a.state != kDepolymerizing) pool.push_back(&a);
@@ -304,7 +302,7 @@ void FixSemCycle::process_events(double t) {
         const auto u = rng::uniforms({seed_, rng::Stream::Growth, static_cast<std::uint64_t>(update->ntimestep - 1),
                                       static_cast<std::uint64_t>(c)});
         const auto k = std::min(pool.size() - 1, static_cast<std::size_t>(u[0] * static_cast<double>(pool.size())));
-        copy_of(*pool[k], interval);
+        copy_of(*pool[k], copy_interval(tr));
         ++tr.grown;
       }
     }

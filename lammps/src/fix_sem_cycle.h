@@ -74,6 +74,8 @@ class FixSemCycle : public LAMMPS_NS::Fix {
   void process_events(double t);
   void refresh_drive();
   void schedule_next_event();
+  static double copy_interval(const Timer& tr);  // s between growth copies
+  double next_copy(const Timer& tr) const;       // time of the next growth copy (s), inf when none
 
   cell::CycleModel model_;
   std::vector<bool> types_;                        // atom type - 1 -> cycles

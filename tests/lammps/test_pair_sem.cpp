@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <vector>
 
@@ -25,6 +24,7 @@
 #include "fix.h"
 #include "group.h"
 #include "sempp/rheology/plates.hpp"
+#include "../support/scenario_run.hpp"
 #include "register.h"
 #include "sempp/core/error.hpp"
 #include "sempp/forces/pair_resolve.hpp"
@@ -468,12 +468,7 @@ TEST(FixSemCycle, ColonyConservesAtomsOnAnyRankCountAndRunsTheNativeCycle) {
   struct Quiet : RunObserver {} quiet;
   fx.sim->run(quiet);
   const Observation o = fx.sim->observe();
-  auto value = [&](const std::string& name) {
-    for (const auto& [n, v] : o.system)
-      if (n == name) return v;
-    ADD_FAILURE() << "no observable " << name;
-    return 0.0;
-  };
+  auto value = [&](const std::string& name) { return test_support::value_of(o, name); };
   EXPECT_EQ(value("divisions"), many.vector.at(0));
   const auto& phases = std::get<std::vector<std::string>>(fx.sim->scenario().processes.at("cell_cycle").at("phases"));
   for (std::size_t k = 0; k < phases.size(); ++k)
@@ -506,18 +501,9 @@ TEST(FixSemPlate, CreepUnderLammpsFollowsTheNativeCreepRun) {
     io::write_file_atomic(scenario, io::to_toml_text(
                                         io::load_scenario(std::string(SEMPP_SOURCE_DIR) + "/scenarios/creep.toml", shorter).resolved));
     Simulation native(io::load_scenario(scenario).scenario);
-    struct Watch : RunObserver {
-      std::function<void(const Simulation&)> each;
-      void progress(const Simulation& s) override { each(s); }
-    } watch;
-    auto value = [](const Observation& o, const std::string& name) {
-      for (const auto& [n, v] : o.system)
-        if (n == name) return v;
-      ADD_FAILURE() << "no observable " << name;
-      return 0.0;
-    };
-    watch.each = [&](const Simulation& s) {
-        if (s.stage_step() != s.stage_steps(s.stage())) return;
+    using test_support::value_of;
+    test_support::run_each_step(native, [&](const Simulation& s) {
+      if (s.stage_step() != s.stage_steps(s.stage())) return;
       if (s.stage() == 1) {  // the end of "relax"
         io::write_file_atomic(data, io::lammps_data(s.engine(), "creep", 1e-5));
         prep_steps = s.engine().step_index();
@@ -526,11 +512,10 @@ TEST(FixSemPlate, CreepUnderLammpsFollowsTheNativeCreepRun) {
       }
       if (s.stage() == 3) {
         const Observation o = s.observe();
-        native_load = value(o, "load"), load_end = value(o, "height"), h0 = load_end / (1.0 + value(o, "strain"));
+        native_load = value_of(o, "load"), load_end = value_of(o, "height"), h0 = load_end / (1.0 + value_of(o, "strain"));
       }
-      if (s.stage() == 4) recover_end = value(s.observe(), "height");
-    };
-    native.run(watch);
+      if (s.stage() == 4) recover_end = value_of(s.observe(), "height");
+    });
   }
   MPI_Bcast(&prep_steps, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
 
