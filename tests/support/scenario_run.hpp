@@ -1,8 +1,9 @@
 #pragma once
 // Running the scenario files of scenarios/ from tests: load with overrides, watch every step,
-// read observables, count a cell's connected pieces.
+// read observables and cell columns, count a cell's connected pieces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <numeric>
@@ -38,6 +39,19 @@ inline double value_of(const Observation& o, const std::string& name) {
     if (n == name) return v;
   ADD_FAILURE() << "no observable " << name;
   return 0.0;
+}
+
+// A process's per-cell column of cells.csv, one value per cell row.
+inline std::vector<double> cell_column(const Observation& o, const std::string& name) {
+  const auto k = static_cast<std::size_t>(std::find(o.cell_columns.begin(), o.cell_columns.end(), name) -
+                                          o.cell_columns.begin());
+  std::vector<double> out;
+  if (k == o.cell_columns.size()) {
+    ADD_FAILURE() << "no cell column " << name;
+    return out;
+  }
+  for (const auto& row : o.cells) out.push_back(row.extra.at(k));
+  return out;
 }
 
 // Pieces of a point set linked within `link` (union-find over all pairs; open boundaries).

@@ -345,7 +345,7 @@ TEST(JuxtacrineSingle, CheckpointResumesExactly) {
 }
 
 // Many-element cells (Fig. 18), shortened: 64 cells equilibrated, then held fixed. With the
-// membrane-fraction weights (50 elements: contact fractions 0.97 +- 0.04) the irregular contacts
+// membrane-fraction weights (50 elements: contact fractions 0.98 +- 0.04) the irregular contacts
 // alone, without added noise, grow into a pattern; with rows normalised to 1 (25 elements) every
 // row sums to 1 and the uniform state stays uniform.
 TEST(JuxtacrineMulti, IntrinsicNoiseAloneMakesAPatternOnlyWithMembraneFractions) {
@@ -370,13 +370,39 @@ TEST(JuxtacrineMulti, IntrinsicNoiseAloneMakesAPatternOnlyWithMembraneFractions)
     if (s.stage() != 1 || s.stage_step() % 1000 != 0) return;
     const Observation o = s.observe();
     worst_I = std::max(worst_I, value_of(o, "intensity"));
-    const auto& cols = o.cell_columns;
-    const auto k_sum = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "weight_sum") - cols.begin());
-    const auto k_n = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "contacts") - cols.begin());
-    for (const auto& row : o.cells)
-      if (row.extra.at(k_n) > 0) worst_sum = std::max(worst_sum, std::abs(row.extra.at(k_sum) - 1.0)), ++with_contacts;
+    const std::vector<double> sums = cell_column(o, "weight_sum"), touching = cell_column(o, "contacts");
+    for (std::size_t c = 0; c < sums.size(); ++c)
+      if (touching[c] > 0) worst_sum = std::max(worst_sum, std::abs(sums[c] - 1.0)), ++with_contacts;
   });
   EXPECT_GT(with_contacts, 0u);
   EXPECT_LT(worst_sum, 1e-12);
   EXPECT_LT(worst_I, 1e-9);
+}
+
+// The per-cell contact columns of a stage that moves the elements without signaling (here the
+// equilibration) describe the current positions, not those of the first observation.
+TEST(JuxtacrineMulti, ObservedWeightsFollowTheMechanicsInAStageWithoutSignaling) {
+  auto sim = load("juxtacrine_multi",
+                  {"cell_types.cell.elements=25", "stages.equilibrate.duration=2.0", "stages.signal.duration=1 min"});
+  std::vector<double> first;
+  int compared = 0;
+  double worst = 0.0, changed = 0.0;
+  run_each_step(*sim, [&](const Simulation& s) {
+    if (s.stage() != 0 || s.stage_step() % 400 != 0) return;
+    const Engine& e = s.engine();
+    const double r_m = 1.5 * e.config().pairs.intra(0).r_eq;  // contact_radius of the scenario
+    const ContactWeights w =
+        membrane_contact_weights(e.elements, e.cells.size(), e.config().box, {r_m}, Normalisation::Membrane);
+    const std::vector<double> observed = cell_column(s.observe(), "weight_sum");
+    ASSERT_EQ(observed.size(), w.cells());
+    if (first.empty()) first = observed;
+    for (std::size_t c = 0; c < observed.size(); ++c) {
+      worst = std::max(worst, std::abs(observed[c] - w.row_sum(c)));
+      changed = std::max(changed, std::abs(observed[c] - first[c]));
+    }
+    ++compared;
+  });
+  EXPECT_EQ(compared, 5);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(changed, 0.01);  // the equilibration moved the elements and flagged the membrane
 }

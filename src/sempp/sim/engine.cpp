@@ -193,6 +193,7 @@ void Engine::step() {
   const StepResult moved = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,
                                          {config_.seed, step_, config_.dt});
   last_max_displacement_ = moved.max_displacement;
+  if (moved.max_displacement > 0.0) ++moving_steps_;
   const Slot bad = moved.bad;
   if (bad != kNoSlot) {
     // An element that already had a non-finite position (corrupted input) spreads NaN forces to its

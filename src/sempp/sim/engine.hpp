@@ -90,6 +90,9 @@ class Engine {
   const neighbors::VerletList& neighbor_list() const { return list_; }
   // Largest displacement of any element in the last step (m).
   double last_max_displacement() const { return last_max_displacement_; }
+  // Steps so far in which some element moved (a hold_step moves nothing): the positions changed
+  // since a caller last looked when this count did.
+  std::uint64_t moving_steps() const { return moving_steps_; }
   // The lists, valid for the current positions (rebuilt first if needed): for processes that
   // visit neighbours.
   const neighbors::VerletList& current_neighbor_list() {
@@ -120,6 +123,7 @@ class Engine {
   double time_origin_ = 0.0;
   bool rebuild_requested_ = true;
   double last_max_displacement_ = 0.0;
+  std::uint64_t moving_steps_ = 0;
   std::vector<Vec3> before_;  // positions before the step (step-displacement guard)
   bool has_external_force_ = false;  // once any was set (then every force evaluation adds the column)
 };

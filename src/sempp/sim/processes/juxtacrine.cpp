@@ -69,9 +69,6 @@ class Juxtacrine final : public Process {
 
   void step(Simulation& sim) override {
     Engine& e = sim.engine();
-    const std::uint64_t signature = e.elements.next_id() ^ (e.elements.live() << 32) ^ (e.cells.size() << 48);
-    if (e.last_max_displacement() > 0.0 || signature != signature_) weights_valid_ = false;
-    signature_ = signature;
     const double elapsed = time_scale_ * (e.time() - stage_time_);
     const auto due = stage_steps_ + static_cast<std::uint64_t>(std::floor(elapsed / dt_ + 1e-9));
     if (due <= steps_) return;
@@ -135,12 +132,15 @@ class Juxtacrine final : public Process {
 
  private:
   // The contact weights for the current positions, recomputed only after the mechanics moved or
-  // the elements changed.
+  // the elements changed (also in stages without this process, for the observed columns).
   const signaling::ContactWeights& weights(const Simulation& sim) const {
     const Engine& e = sim.engine();
-    if (!weights_valid_ || weights_.cells() != e.cells.size()) {
+    const std::uint64_t signature = e.elements.next_id() ^ (e.elements.live() << 32) ^ (e.cells.size() << 48);
+    if (!weights_valid_ || signature != signature_ || e.moving_steps() != moving_steps_) {
       weights_ = signaling::membrane_contact_weights(e.elements, e.cells.size(), e.config().box, radius_, normalisation_);
       weights_valid_ = true;
+      signature_ = signature;
+      moving_steps_ = e.moving_steps();
       ++weight_updates_;
     }
     return weights_;
@@ -155,7 +155,8 @@ class Juxtacrine final : public Process {
   std::uint64_t steps_ = 0;        // RK4 steps taken in the run
   std::uint64_t stage_steps_ = 0;  // ... when the current stage began
   double stage_time_ = 0.0;        // mechanics time when the current stage began (s)
-  std::uint64_t signature_ = 0;
+  mutable std::uint64_t signature_ = 0;     // of the elements and cells the weights are for
+  mutable std::uint64_t moving_steps_ = 0;  // Engine::moving_steps() when they were computed
   mutable signaling::ContactWeights weights_;
   mutable bool weights_valid_ = false;
   mutable std::uint64_t weight_updates_ = 0;  // since the run (or its resume) began
