@@ -4,8 +4,8 @@
 //  - pair_style sem: every element's force within 1e-12 of the sum of its pair-force magnitudes;
 //  - fix sem/bd: 2000 thermal Brownian steps follow the native trajectory (same noise keys) to
 //    round-off, which also makes the 1- and 2-rank trajectories equal;
-//  - fix sem/ramp, sempp from-lammps, fix sem/cycle (a growing colony) and fix sem/plate (the creep
-//    test): see each test.
+//  - fix sem/ramp, sempp from-lammps, fix sem/cycle (a growing colony), fix sem/plate (the creep
+//    test) and fix sem/membrane: see each test.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -32,6 +32,7 @@
 #include "sempp/io/files.hpp"
 #include "sempp/io/lammps_data.hpp"
 #include "sempp/io/scenario_file.hpp"
+#include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/simulation.hpp"
 
 using namespace sempp;
@@ -568,6 +569,89 @@ TEST(FixSemPlate, CreepUnderLammpsFollowsTheNativeCreepRun) {
               "%.5f), after recovery %.5f (native %.5f); heights within %.2g m\n",
               top, bottom, lammps_load, lammps_strain, strain, (lammps_recover_end - lammps_h0) / lammps_h0,
               (recover_end - h0) / h0, std::max(std::abs(lammps_load_end - load_end), std::abs(lammps_recover_end - recover_end)));
+}
+
+// fix sem/membrane: the flags and normals of the native detection (Sec. 2.2.4) in 3D (with a
+// nucleus) and in 2D, at the run's start and, after thermal steps, at the last step divisible by
+// the interval; on 1 and 2 ranks (ghost atoms across the subdomains).
+const char* kMembrane2d = R"([system]
+dimension = 2
+temperature = 298.0
+[cell_types.cell]
+elements = 60
+[[cells]]
+center = ["-9 um", 0.0]
+[[cells]]
+center = ["9 um", 0.0]
+[[stages]]
+duration = 0.01
+dt = 1e-3
+[processes.membrane]
+interval = 0.005
+)";
+
+// The fix's per-atom array (membrane, nx, ny, nz) by atom id on rank 0 after `steps` thermal steps.
+std::vector<double> membrane_by_lammps(const Fixture& fx, int dim, int steps, double ghost_cutoff) {
+  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
+  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), MPI_COMM_WORLD);
+  sempp::lammps::register_styles(lmp);
+  std::vector<std::string> script = {"units si", "dimension " + std::to_string(dim), "atom_style molecular",
+                                     dim == 2 ? "boundary f f p" : "boundary f f f",
+                                     "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to "
+                                     "d_ramp_start d_ramp_duration ghost yes",
+                                     "read_data " + fx.data + " fix props NULL Properties",
+                                     "pair_style sem " + fx.scenario, "pair_coeff * *", "mass * 1.0",
+                                     "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes",
+                                     "comm_modify cutoff " + std::to_string(ghost_cutoff),
+                                     "fix bd all sem/bd " + fx.scenario, "timestep 1e-3",
+                                     "fix membrane all sem/membrane " + fx.scenario, "run " + std::to_string(steps)};
+  for (const std::string& line : script) lmp->input->one(line);
+  int largest = 0, n = 0;
+  for (int i = 0; i < lmp->atom->nlocal; ++i) largest = std::max(largest, static_cast<int>(lmp->atom->tag[i]));
+  MPI_Allreduce(&largest, &n, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  std::vector<double> mine(4 * static_cast<std::size_t>(n), 0.0), all(mine.size());
+  double** flags = lmp->modify->fix[lmp->modify->find_fix("membrane")]->array_atom;
+  for (int i = 0; i < lmp->atom->nlocal; ++i)
+    for (int a = 0; a < 4; ++a) mine[4 * static_cast<std::size_t>(lmp->atom->tag[i] - 1) + a] = flags[i][a];
+  MPI_Reduce(mine.data(), all.data(), 4 * n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  delete lmp;
+  return all;
+}
+
+void expect_native_membrane(const std::string& name, const std::string& text, int dim) {
+  for (const int steps : {0, 12}) {
+    Fixture fx = prepare(name, text, false);
+    const double r_eq = fx.sim->scaled()[0].r_eq;
+    const std::vector<double> m = membrane_by_lammps(fx, dim, steps, 6.0 * r_eq);
+    if (rank() != 0) continue;
+    Engine& e = fx.sim->engine();
+    e.run(steps == 0 ? 0 : 10);  // interval 0.005 s = 5 steps: the last detection at step 10
+    const Scenario& sc = fx.sim->scenario();
+    cell::detect_membrane(e.elements, e.current_neighbor_list(), e.config().box,
+                          membrane_params(sc.processes.at("membrane"), sc, fx.sim->scaled()));
+    const ElementStore& s = e.elements;
+    std::size_t membrane = 0, sces = 0;
+    double worst = 0.0;
+    for (Slot i = 0; i < s.slots(); ++i) {
+      const std::size_t a = 4 * static_cast<std::size_t>(s.id[i]);
+      const bool native = (s.flags[i] & flag::kMembrane) != 0;
+      const bool is_sce = s.kind[i] == ElementKind::Sce;
+      EXPECT_EQ(m[a] == 1.0, native && is_sce) << name << " step " << steps << " element " << s.id[i];
+      if (!is_sce) continue;
+      ++sces, membrane += native ? 1 : 0;
+      if (dim == 2 || native) worst = std::max(worst, norm(Vec3{m[a + 1], m[a + 2], m[a + 3]} - s.normal[i]));
+    }
+    EXPECT_GT(membrane, sces / 5) << name;  // a real surface: neither none nor every element
+    EXPECT_LT(membrane, sces) << name;
+    EXPECT_LT(worst, 1e-9) << name << " step " << steps;
+    std::printf("fix sem/membrane %dD, step %d: %zu of %zu SCEs membrane as natively, normals within %.2g\n", dim,
+                steps, membrane, sces, worst);
+  }
+}
+
+TEST(FixSemMembrane, FlagsAndNormalsEqualTheNativeDetection) {
+  expect_native_membrane("membrane3d.toml", kThermal + "[processes.membrane]\ninterval = 0.005\n", 3);
+  expect_native_membrane("membrane2d.toml", kMembrane2d, 2);
 }
 
 int main(int argc, char** argv) {

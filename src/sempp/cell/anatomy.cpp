@@ -58,10 +58,7 @@ void visit_neighbors(const std::vector<Site>& sites, const neighbors::VerletList
   }
 }
 
-// The nuclei of each cell, each as a ball that stands in for neighbours: radius
-// phi (R_nuc + r_eq/4), R_nuc being where the first layer of element centres settles (calibrated,
-// docs/model.md: with a nucleus in place of a lattice ball's central 10 %, no element around it
-// is flagged and the outer layer is complete).
+// The nuclei of each cell: centre and ball radius (nucleus_ball_radius).
 struct Core {
   Vec3 centre;
   double radius;
@@ -72,7 +69,7 @@ std::vector<std::vector<Core>> nuclei_by_cell(const ElementStore& s, const std::
   for (Slot i = 0; i < s.slots(); ++i) {
     if (!s.alive(i) || s.kind[i] != ElementKind::Nucleus || s.phi[i] <= 0.0) continue;
     if (out.size() <= s.cell[i]) out.resize(s.cell[i] + 1);
-    out[s.cell[i]].push_back({s.position[i], s.phi[i] * (s.radius[i] + 0.25 * r_eq_of_type[s.type[i]])});
+    out[s.cell[i]].push_back({s.position[i], nucleus_ball_radius(s.phi[i], s.radius[i], r_eq_of_type[s.type[i]])});
   }
   return out;
 }
@@ -97,6 +94,64 @@ double covered_half_angle(double rc, double d, double R) {
 
 }  // namespace
 
+double membrane_reach(const MembraneParams& p, int type, int dim) {
+  return dim == 2 ? p.radius[type] : std::max(p.radius[type], p.normal_radius[type]);
+}
+
+MembraneVerdict classify_membrane(int dim, int type, const std::vector<NeighbourOffset>& near,
+                                  const std::vector<NucleusBall>& own_nuclei, const MembraneParams& p) {
+  const double r2max = p.radius[type] * p.radius[type];
+  if (dim == 2) {
+    thread_local std::vector<double> angles;
+    angles.clear();
+    for (const NeighbourOffset& n : near)
+      if (n.same_cell && n.r2 < r2max) angles.push_back(std::atan2(n.d.y, n.d.x));
+    // The own nucleus fills the directions it covers, as neighbours would (every 10 degrees).
+    for (const NucleusBall& c : own_nuclei) {
+      const double half = covered_half_angle(c.radius, norm(c.d), std::sqrt(r2max));
+      if (half <= 0.0) continue;
+      const double centre = std::atan2(c.d.y, c.d.x), step = 10.0 * std::numbers::pi / 180.0;
+      for (double a = -half; a < half; a += step) angles.push_back(std::remainder(centre + a, 2.0 * std::numbers::pi));
+      angles.push_back(std::remainder(centre + half, 2.0 * std::numbers::pi));
+    }
+    const auto [gap, bisector] = largest_gap(angles);
+    return {gap > p.beta_threshold, {std::cos(bisector), std::sin(bisector), 0.0}};
+  }
+  // 3D. The own nucleus counts for the neighbours whose place it takes (the bulk number density
+  // times the volume of the element's neighbourhood inside the nucleus ball) -- when the element's
+  // neighbours lie on its far side, i.e. when the nucleus, not the outside, is what it borders. An
+  // outer-surface element of a thin shell gets no credit.
+  double virtual_int = 0.0;
+  Vec3 inward{}, toward_nucleus{};
+  for (const NucleusBall& c : own_nuclei) {
+    const double dist = norm(c.d);
+    const double count = p.bulk_density[type] * lens_volume(std::sqrt(r2max), c.radius, dist);
+    if (count <= 0.0 || dist <= 0.0) continue;
+    virtual_int += count;
+    inward += (count / dist) * c.d;
+    toward_nucleus += (count / dist) * c.d;
+  }
+  int n_int = 0, n_ext = 0;
+  Vec3 neighbours{};  // sum of unit vectors to the same-cell neighbours within R_3d
+  for (const NeighbourOffset& n : near) {
+    if (n.r2 >= r2max) continue;
+    (n.same_cell ? n_int : n_ext) += 1;
+    if (n.same_cell && virtual_int > 0.0 && n.r2 > 0.0) neighbours += (1.0 / std::sqrt(n.r2)) * n.d;
+  }
+  if (virtual_int > 0.0 && dot(neighbours, toward_nucleus) > 0.0) {
+    virtual_int = 0.0;  // the neighbours are on the nucleus's side: this element borders the outside
+    inward = Vec3{};
+  }
+  const bool is_membrane = n_int + virtual_int < p.n_int_threshold || n_ext > p.n_ext_threshold;
+  if (is_membrane) {  // the normal, of membrane elements only (0 inside)
+    const double rn2 = p.normal_radius[type] * p.normal_radius[type];
+    for (const NeighbourOffset& n : near)
+      if (n.same_cell && n.r2 < rn2 && n.r2 > 0.0) inward += (1.0 / std::sqrt(n.r2)) * n.d;
+  }
+  const double len = norm(inward);
+  return {is_membrane, is_membrane && len > 0.0 ? (-1.0 / len) * inward : Vec3{}};
+}
+
 std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,
                             const MembraneParams& p) {
   const std::size_t n = s.slots();
@@ -112,70 +167,19 @@ std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, 
       s.flags[i] &= ~flag::kMembrane;
       continue;
     }
-    const std::vector<Core>* own = s.cell[i] < cores.size() ? &cores[s.cell[i]] : nullptr;
-    const double r2max = p.radius[s.type[i]] * p.radius[s.type[i]];
-    bool is_membrane = false;
-    Vec3 normal{};
-    if (box.dim == 2) {
-      thread_local std::vector<double> angles;
-      angles.clear();
-      visit_neighbors(sites, list, image, types, i, r2max, [&](Slot, const Vec3& d, double, bool same) {
-        if (same) angles.push_back(std::atan2(d.y, d.x));
-      });
-      // The own nucleus fills the directions it covers, as neighbours would (every 10 degrees).
-      if (own)
-        for (const Core& c : *own) {
-          const Vec3 d = image(c.centre - s.position[i]);
-          const double half = covered_half_angle(c.radius, norm(d), std::sqrt(r2max));
-          if (half <= 0.0) continue;
-          const double centre = std::atan2(d.y, d.x), step = 10.0 * std::numbers::pi / 180.0;
-          for (double a = -half; a < half; a += step) angles.push_back(std::remainder(centre + a, 2.0 * std::numbers::pi));
-          angles.push_back(std::remainder(centre + half, 2.0 * std::numbers::pi));
-        }
-      const auto [gap, bisector] = largest_gap(angles);
-      is_membrane = gap > p.beta_threshold;
-      normal = {std::cos(bisector), std::sin(bisector), 0.0};
-    } else {
-      // The own nucleus counts for the neighbours whose place it takes (the bulk number density
-      // times the volume of the element's neighbourhood inside the nucleus ball) -- when the
-      // element's neighbours lie on its far side, i.e. when the nucleus, not the outside, is what
-      // it borders. An outer-surface element of a thin shell gets no credit.
-      double virtual_int = 0.0;
-      Vec3 inward{}, toward_nucleus{};
-      if (own)
-        for (const Core& c : *own) {
-          const Vec3 d = image(c.centre - s.position[i]);
-          const double dist = norm(d);
-          const double count = p.bulk_density[s.type[i]] * lens_volume(std::sqrt(r2max), c.radius, dist);
-          if (count <= 0.0 || dist <= 0.0) continue;
-          virtual_int += count;
-          inward += (count / dist) * d;
-          toward_nucleus += (count / dist) * d;
-        }
-      int n_int = 0, n_ext = 0;
-      Vec3 neighbours{};  // sum of unit vectors to the same-cell neighbours within R_3d
-      visit_neighbors(sites, list, image, types, i, r2max, [&](Slot, const Vec3& d, double r2, bool same) {
-        (same ? n_int : n_ext) += 1;
-        if (same && virtual_int > 0.0 && r2 > 0.0) neighbours += (1.0 / std::sqrt(r2)) * d;
-      });
-      if (virtual_int > 0.0 && dot(neighbours, toward_nucleus) > 0.0) {
-        virtual_int = 0.0;  // the neighbours are on the nucleus's side: this element borders the outside
-        inward = Vec3{};
-      }
-      is_membrane = n_int + virtual_int < p.n_int_threshold || n_ext > p.n_ext_threshold;
-      if (is_membrane) {  // the normal, of membrane elements only (0 inside)
-        const double rn = p.normal_radius[s.type[i]];
-        visit_neighbors(sites, list, image, types, i, rn * rn, [&](Slot, const Vec3& d, double r2, bool same) {
-          if (same && r2 > 0.0) inward += (1.0 / std::sqrt(r2)) * d;
-        });
-      }
-      const double len = norm(inward);
-      normal = is_membrane && len > 0.0 ? (-1.0 / len) * inward : Vec3{};
-    }
-    s.normal[i] = normal;
-    if (is_membrane) s.flags[i] |= flag::kMembrane;
+    thread_local std::vector<NeighbourOffset> near;
+    thread_local std::vector<NucleusBall> own;
+    near.clear(), own.clear();
+    const double reach = membrane_reach(p, s.type[i], box.dim);
+    visit_neighbors(sites, list, image, types, i, reach * reach,
+                    [&](Slot, const Vec3& d, double r2, bool same) { near.push_back({d, r2, same}); });
+    if (s.cell[i] < cores.size())
+      for (const Core& c : cores[s.cell[i]]) own.push_back({image(c.centre - s.position[i]), c.radius});
+    const MembraneVerdict v = classify_membrane(box.dim, s.type[i], near, own, p);
+    s.normal[i] = v.normal;
+    if (v.membrane) s.flags[i] |= flag::kMembrane;
     else s.flags[i] &= ~flag::kMembrane;
-    membrane += is_membrane ? 1 : 0;
+    membrane += v.membrane ? 1 : 0;
   }
   return membrane;
 }

@@ -37,6 +37,34 @@ struct MembraneParams {
 // (rho = alpha = 2; docs/model.md), sqrt(2) / (0.917 r_eq)^3.
 inline double bulk_density_3d(double r_eq) { return std::sqrt(2.0) / std::pow(0.917 * r_eq, 3); }
 
+// One element's view for membrane detection: a live SCE neighbour j at offset d = y_j - y_i (m),
+// r2 = |d|^2, of the element's own cell or not; and its own cell's nucleus as a ball standing in for
+// neighbours, at offset d, radius phi (R_nuc + r_eq/4) (nucleus_ball_radius).
+struct NeighbourOffset {
+  Vec3 d;
+  double r2;
+  bool same_cell;
+};
+struct NucleusBall {
+  Vec3 d;
+  double radius;
+};
+// R_nuc is where the first layer of element centres settles about a nucleus (calibrated,
+// docs/model.md: with a nucleus in place of a lattice ball's central 10 %, no element around it is
+// flagged and the outer layer is complete).
+inline double nucleus_ball_radius(double phi, double r_nuc, double r_eq) { return phi * (r_nuc + 0.25 * r_eq); }
+
+struct MembraneVerdict {
+  bool membrane = false;
+  Vec3 normal{};  // outward unit normal (2D: of every element; 3D: of membrane elements, else 0)
+};
+// The neighbours an element of cell type `type` needs: those closer than this (m).
+double membrane_reach(const MembraneParams& p, int type, int dim);
+// Membrane detection of one SCE of cell type `type` from its neighbours closer than membrane_reach
+// (in the order given: the result depends on it only through round-off) and its own cell's nuclei.
+MembraneVerdict classify_membrane(int dim, int type, const std::vector<NeighbourOffset>& near,
+                                  const std::vector<NucleusBall>& own_nuclei, const MembraneParams& p);
+
 // Sets flag::kMembrane and `normal` of every live SCE (in 3D the normal of interior elements is 0);
 // returns the number of membrane elements.
 std::size_t detect_membrane(ElementStore& s, const neighbors::VerletList& list, const Box& box,

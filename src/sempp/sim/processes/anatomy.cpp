@@ -24,22 +24,32 @@ KeySpec interval_key() {
 
 // ---------------------------------------------------------------- membrane
 
+}  // namespace
+
+cell::MembraneParams membrane_params(const ProcessConfig& c, const Scenario& sc,
+                                     const std::vector<potentials::ScaledParams>& scaled) {
+  cell::MembraneParams p;
+  const bool two_d = sc.system.dimension == 2;
+  const double r = config_number(c, two_d ? "radius_2d" : "radius_3d", 0.0);
+  p.radius = radius_per_type(sc, scaled, r, two_d ? "processes.membrane.radius_2d" : "processes.membrane.radius_3d");
+  p.normal_radius =
+      radius_per_type(sc, scaled, config_number(c, "normal_radius_3d", 2.0), "processes.membrane.normal_radius_3d");
+  for (const auto& t : scaled) {
+    p.r_eq.push_back(t.r_eq);
+    p.bulk_density.push_back(cell::bulk_density_3d(t.r_eq));
+  }
+  p.beta_threshold = config_number(c, "beta_threshold", 0.0) * std::numbers::pi / 180.0;
+  p.n_int_threshold = static_cast<int>(config_integer(c, "n_int_threshold", 0));
+  p.n_ext_threshold = static_cast<int>(config_integer(c, "n_ext_threshold", 0));
+  return p;
+}
+
+namespace {
+
 class Membrane final : public Process {
  public:
-  Membrane(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval", 0.0)) {
-    const bool two_d = sim.scenario().system.dimension == 2;
-    const double r = config_number(c, two_d ? "radius_2d" : "radius_3d", 0.0);
-    params_.radius = radius_per_type(sim, r, two_d ? "processes.membrane.radius_2d" : "processes.membrane.radius_3d");
-    params_.normal_radius =
-        radius_per_type(sim, config_number(c, "normal_radius_3d", 2.0), "processes.membrane.normal_radius_3d");
-    for (const auto& t : sim.scaled()) {
-      params_.r_eq.push_back(t.r_eq);
-      params_.bulk_density.push_back(cell::bulk_density_3d(t.r_eq));
-    }
-    params_.beta_threshold = config_number(c, "beta_threshold", 0.0) * std::numbers::pi / 180.0;
-    params_.n_int_threshold = static_cast<int>(config_integer(c, "n_int_threshold", 0));
-    params_.n_ext_threshold = static_cast<int>(config_integer(c, "n_ext_threshold", 0));
-  }
+  Membrane(const ProcessConfig& c, Simulation& sim)
+      : interval_(config_number(c, "interval", 0.0)), params_(membrane_params(c, sim.scenario(), sim.scaled())) {}
   void step(Simulation& sim) override {
     if (!sim.due_now(interval_)) return;
     Engine& e = sim.engine();

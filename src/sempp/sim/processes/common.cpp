@@ -28,15 +28,20 @@ KeySpec number_key(std::string name, std::string unit, std::optional<double> def
   return k;
 }
 
-std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key) {
+std::vector<double> radius_per_type(const Scenario& sc, const std::vector<potentials::ScaledParams>& scaled,
+                                    double in_req, const std::string& key) {
   std::vector<double> out;
-  for (std::size_t t = 0; t < sim.scaled().size(); ++t) {
-    const double cutoff = sim.scenario().types[t].cutoff;
-    require(in_req <= cutoff, key, "<= the cutoff of cell type " + sim.scenario().types[t].name + " (" +
+  for (std::size_t t = 0; t < scaled.size(); ++t) {
+    const double cutoff = sc.types[t].cutoff;
+    require(in_req <= cutoff, key, "<= the cutoff of cell type " + sc.types[t].name + " (" +
                                        format_double(cutoff) + " r_eq)", in_req);
-    out.push_back(in_req * sim.scaled()[t].r_eq);
+    out.push_back(in_req * scaled[t].r_eq);
   }
   return out;
+}
+
+std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key) {
+  return radius_per_type(sim.scenario(), sim.scaled(), in_req, key);
 }
 
 void require_companion(const Scenario& sc, const std::string& process, const std::string& needed) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sempp/core/element_store.hpp"
+#include "sempp/potentials/scaling.hpp"
 #include "sempp/sim/process.hpp"
 
 namespace sempp {
@@ -24,6 +25,8 @@ KeySpec number_key(std::string name, std::string unit, std::optional<double> def
 // A radius given in units of r_eq, per cell type in metres; at most the type's cutoff (the neighbour
 // lists' reach), else an InputError naming `key`.
 std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key);
+std::vector<double> radius_per_type(const Scenario& sc, const std::vector<potentials::ScaledParams>& scaled,
+                                    double in_req, const std::string& key);
 
 // Every stage that runs `process` also runs `needed` (InputError otherwise).
 void require_companion(const Scenario& sc, const std::string& process, const std::string& needed);
