@@ -63,8 +63,13 @@ gtest_discover_tests(test_cell_cycle DISCOVERY_TIMEOUT 60 TEST_FILTER "ColonySiz
                      PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 target_compile_definitions(test_cell_cycle PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Juxtacrine signaling: kinetics, contact weights, intensity, the one-element ensembles of Fig. 17.
-sempp_test(test_juxtacrine unit/test_juxtacrine.cpp)
-target_link_libraries(test_juxtacrine PRIVATE sempp_io Eigen3::Eigen)
+# JuxtacrineFig18.* (the many-element ensembles, ~4 min) runs with the validation label.
+add_executable(test_juxtacrine unit/test_juxtacrine.cpp)
+target_link_libraries(test_juxtacrine PRIVATE sempp GTest::gtest_main sempp_io Eigen3::Eigen)
+gtest_discover_tests(test_juxtacrine DISCOVERY_TIMEOUT 60 TEST_FILTER "-JuxtacrineFig18.*"
+                     PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+gtest_discover_tests(test_juxtacrine DISCOVERY_TIMEOUT 60 TEST_FILTER "JuxtacrineFig18.*"
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 target_compile_definitions(test_juxtacrine PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Creep between plates: areas, load rules, layers, connectivity, the cylinder wall, the rigid plate;
 # then scenarios/creep.toml shortened end to end (creep, recovery, stresses, rules, rupture, resume).

@@ -1,7 +1,7 @@
 // Juxtacrine signaling (Sec. 4.4, Figs. 16-18): the kinetics of Eqs. 18-20 against independent
 // values and finite differences, the homogeneous steady state and its relaxation, the RK4 order,
-// the contact weights of Eqs. 23-24, the patterning intensity of Eqs. 21-22, and the one-element
-// lattice ensembles of Fig. 17 run from the scenario file.
+// the contact weights of Eqs. 23-24, the patterning intensity of Eqs. 21-22, the one-element
+// lattice ensembles of Fig. 17 and the many-element tissue of Fig. 18 run from the scenario files.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -405,4 +405,43 @@ TEST(JuxtacrineMulti, ObservedWeightsFollowTheMechanicsInAStageWithoutSignaling)
   EXPECT_EQ(compared, 5);
   EXPECT_LT(worst, 1e-12);
   EXPECT_GT(changed, 0.01);  // the equilibration moved the elements and flagged the membrane
+}
+
+// Acceptance (Fig. 18, validation label): the held many-element tissue of juxtacrine_multi.toml
+// patterns from the contacts alone at every N, in each of 4 replicas; the replica mean of I(t) has
+// no distinct peak at N = 10 and a peak, then a plateau below it, at N >= 25, the peak coming earlier
+// the larger N (docs/experiments/juxtacrine.md).
+TEST(JuxtacrineFig18, EveryResolutionPatternsFromTheContactsAlone) {
+  const std::vector<int> resolutions{10, 25, 50, 75, 100};
+  std::vector<double> peak_time;
+  for (const int n : resolutions) {
+    std::vector<double> time, mean;
+    for (int seed = 1; seed <= 4; ++seed) {
+      const auto series = intensity_series(
+          "juxtacrine_multi", {"cell_types.cell.elements=" + std::to_string(n), "system.seed=" + std::to_string(seed)});
+      std::vector<double> I;
+      for (const auto& [t, v] : series) I.push_back(v);
+      const std::size_t p = peak_of(I);
+      EXPECT_GT(I.front(), 1e-6) << n << " " << seed;           // the contacts perturb the uniform state
+      EXPECT_GT(I[p], 10.0 * I.front()) << n << " " << seed;    // and it grows into a pattern
+      EXPECT_GT(I[p], 500.0) << n << " " << seed;
+      EXPECT_GT(I.back(), 0.6 * I[p]) << n << " " << seed;      // which stays
+      if (mean.empty()) mean.assign(I.size(), 0.0), time.clear();
+      ASSERT_EQ(I.size(), mean.size());
+      for (std::size_t k = 0; k < I.size(); ++k) mean[k] += 0.25 * I[k];
+      if (time.empty())
+        for (const auto& [t, v] : series) time.push_back(t);
+    }
+    const std::size_t p = peak_of(mean);
+    std::printf("N = %3d: mean I(5 min) %.1f, peak %.0f at %.0f min, I(2000 min) %.0f (%.0f %% of the peak)\n", n,
+                mean.front(), mean[p], time[p], mean.back(), 100.0 * mean.back() / mean[p]);
+    if (n == 10) {
+      EXPECT_GT(mean.back(), 0.97 * mean[p]);  // no distinct peak
+    } else {
+      EXPECT_LT(time[p], 1000.0) << n;
+      EXPECT_LT(mean.back(), 0.95 * mean[p]) << n;  // a peak, then a plateau below it
+      peak_time.push_back(time[p]);
+    }
+  }
+  for (std::size_t k = 1; k < peak_time.size(); ++k) EXPECT_LT(peak_time[k], peak_time[k - 1]) << resolutions[k + 1];
 }

@@ -87,4 +87,24 @@ double patterning_intensity(const std::vector<Species>& x, const ContactWeights&
   return std::sqrt(sum);
 }
 
+void advance_signals(std::vector<Species>& x, const std::vector<bool>& alive, const ContactWeights& w,
+                     const JuxtacrineParams& p, double h, std::uint64_t steps, Rk4Workspace& work) {
+  const std::size_t n = x.size();
+  std::vector<double> y(3 * n);
+  for (std::size_t c = 0; c < n; ++c)
+    for (std::size_t k = 0; k < 3; ++k) y[3 * c + k] = x[c][k];
+  std::vector<Species> at(n);
+  auto derivative = [&](const std::vector<double>& state, std::vector<double>& dydt) {
+    for (std::size_t c = 0; c < n; ++c) at[c] = {state[3 * c], state[3 * c + 1], state[3 * c + 2]};
+    const auto avg = neighbour_averages(at, w);
+    for (std::size_t c = 0; c < n; ++c) {
+      const Species r = alive[c] ? rates(at[c], avg[c], p) : Species{};
+      for (std::size_t k = 0; k < 3; ++k) dydt[3 * c + k] = r[k];
+    }
+  };
+  for (std::uint64_t s = 0; s < steps; ++s) rk4_step(y, h, derivative, work);
+  for (std::size_t c = 0; c < n; ++c)
+    for (std::size_t k = 0; k < 3; ++k) x[c][k] = y[3 * c + k];
+}
+
 }  // namespace sempp::signaling

@@ -2,11 +2,13 @@
 // Juxtacrine ligand-receptor signaling (Milde et al. 2014, Sec. 4.4; Owen & Sherratt 1998).
 // Per cell i: ligand a_i, free receptor f_i, bound complex b_i, in molecules; time in minutes.
 // Pure functions: the rates of Eq. 18 with the feedback of Eq. 20, the homogeneous steady state,
-// and the patterning intensity of Eqs. 21-22. The contact weights of Eq. 19 are in contacts.hpp.
+// the RK4 advance of a tissue and the patterning intensity of Eqs. 21-22. The contact weights of Eq. 19 are in contacts.hpp.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
+#include "sempp/integrate/rk4.hpp"
 #include "sempp/signaling/contacts.hpp"
 
 namespace sempp::signaling {
@@ -56,6 +58,11 @@ Species homogeneous_steady_state(const Species& guess, const JuxtacrineParams& p
 
 // Eq. 19: <x>_i = sum_j w_ij x_j for every cell (0 for a cell without contacts).
 std::vector<Species> neighbour_averages(const std::vector<Species>& x, const ContactWeights& w);
+
+// `steps` RK4 steps of h minutes of Eqs. 18-19 for every cell (x by cell index), the weights held
+// over them; a cell not `alive` keeps its species.
+void advance_signals(std::vector<Species>& x, const std::vector<bool>& alive, const ContactWeights& w,
+                     const JuxtacrineParams& p, double h, std::uint64_t steps, Rk4Workspace& work);
 
 // Eqs. 21-22: I = sqrt(sum_i (b_i - bbar_i)^2), bbar_i the plain mean of b over the cells in contact
 // with cell i (Eq. 22: 1/|N_i|, not the contact weights); cells without contacts do not contribute.

@@ -73,23 +73,13 @@ class Juxtacrine final : public Process {
     const auto due = stage_steps_ + static_cast<std::uint64_t>(std::floor(elapsed / dt_ + 1e-9));
     if (due <= steps_) return;
     const signaling::ContactWeights& w = weights(sim);
-    const std::size_t n = e.cells.size();
-    std::vector<double> y(3 * n);
-    for (std::size_t c = 0; c < n; ++c)
-      for (std::size_t k = 0; k < 3; ++k) y[3 * c + k] = e.cells.rows[c].signal[k];
-    std::vector<Species> x(n);
-    auto derivative = [&](const std::vector<double>& state, std::vector<double>& dydt) {
-      for (std::size_t c = 0; c < n; ++c) x[c] = {state[3 * c], state[3 * c + 1], state[3 * c + 2]};
-      const auto avg = signaling::neighbour_averages(x, w);
-      for (std::size_t c = 0; c < n; ++c) {
-        const Species r = e.cells.rows[c].alive ? signaling::rates(x[c], avg[c], params_) : Species{};
-        for (std::size_t k = 0; k < 3; ++k) dydt[3 * c + k] = r[k];
-      }
-    };
+    std::vector<Species> x(e.cells.size());
+    std::vector<bool> alive(e.cells.size());
+    for (CellId c = 0; c < e.cells.size(); ++c) x[c] = e.cells.rows[c].signal, alive[c] = e.cells.rows[c].alive;
     const double h = dt_ / signaling::kSecondsPerMinute;  // minutes
-    for (; steps_ < due; ++steps_) rk4_step(y, h, derivative, work_);
-    for (std::size_t c = 0; c < n; ++c)
-      for (std::size_t k = 0; k < 3; ++k) e.cells.rows[c].signal[k] = y[3 * c + k];
+    signaling::advance_signals(x, alive, w, params_, h, due - steps_, work_);
+    steps_ = due;
+    for (CellId c = 0; c < e.cells.size(); ++c) e.cells.rows[c].signal = x[c];
   }
 
   std::string save() const override {
