@@ -2,6 +2,7 @@
 
 #include "fix_sem_bd.h"
 #include "fix_sem_cycle.h"
+#include "fix_sem_juxtacrine.h"
 #include "fix_sem_membrane.h"
 #include "fix_sem_plate.h"
 #include "fix_sem_ramp.h"
@@ -19,6 +20,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/cycle"] = &FixSemCycle::create;
   (*lmp->modify->fix_map)["sem/plate"] = &FixSemPlate::create;
   (*lmp->modify->fix_map)["sem/membrane"] = &FixSemMembrane::create;
+  (*lmp->modify->fix_map)["sem/juxtacrine"] = &FixSemJuxtacrine::create;
 }
 
 }  // namespace sempp::lammps

@@ -30,24 +30,46 @@ signaling::JuxtacrineParams kinetics(const ProcessConfig& c) {
   return p;
 }
 
+}  // namespace
+
+JuxtacrineSettings juxtacrine_settings(const ProcessConfig& c, const Scenario& sc,
+                                       const std::vector<potentials::ScaledParams>& scaled) {
+  JuxtacrineSettings s;
+  s.kinetics = kinetics(c);
+  s.noise = config_number(c, "initial_noise", 0.0);
+  s.dt = config_number(c, "dt", 6.0);
+  s.time_scale = config_number(c, "time_scale", 1.0);
+  s.contact_radius = radius_per_type(sc, scaled, config_number(c, "contact_radius", 1.5), "processes.juxtacrine.contact_radius");
+  s.normalisation = std::get<std::string>(c.at("normalisation")) == "membrane" ? signaling::Normalisation::Membrane
+                                                                               : signaling::Normalisation::Contacts;
+  const auto& x0 = std::get<std::vector<double>>(c.at("initial"));
+  if (x0.size() != 3 || x0[0] < 0 || x0[1] < 0 || x0[2] < 0)
+    throw InputError("processes.juxtacrine.initial: expected three amounts >= 0 [a, f, b] (molecules)");
+  s.initial = {x0[0], x0[1], x0[2]};
+  return s;
+}
+
+Species initial_species(const JuxtacrineSettings& s, std::uint64_t seed, std::uint64_t cell) {
+  const auto u = rng::uniforms({seed, rng::Stream::Signaling, 0, cell});
+  Species x;
+  for (std::size_t k = 0; k < 3; ++k) x[k] = s.initial[k] * (1.0 + s.noise * (2.0 * u[k] - 1.0));
+  return x;
+}
+
+namespace {
+
 // The species of every cell evolve by Eq. 18 with <x>_i from the contact weights (Eq. 19), one RK4
 // step of `dt` (signaling time) at a time. The signaling clock follows the mechanics clock:
 // tau = tau_stage + time_scale (t - t_stage), converted to minutes once (signaling::kSecondsPerMinute).
 class Juxtacrine final : public Process {
  public:
   Juxtacrine(const ProcessConfig& c, Simulation& sim)
-      : params_(kinetics(c)),
-        noise_(config_number(c, "initial_noise", 0.0)),
-        dt_(config_number(c, "dt", 6.0)),
-        time_scale_(config_number(c, "time_scale", 1.0)),
-        radius_(radius_per_type(sim, config_number(c, "contact_radius", 1.5), "processes.juxtacrine.contact_radius")),
-        normalisation_(std::get<std::string>(c.at("normalisation")) == "membrane" ? signaling::Normalisation::Membrane
-                                                                                   : signaling::Normalisation::Contacts) {
-    const auto& x0 = std::get<std::vector<double>>(c.at("initial"));
-    if (x0.size() != 3 || x0[0] < 0 || x0[1] < 0 || x0[2] < 0)
-      throw InputError("processes.juxtacrine.initial: expected three amounts >= 0 [a, f, b] (molecules)");
-    initial_ = {x0[0], x0[1], x0[2]};
-  }
+      : settings_(juxtacrine_settings(c, sim.scenario(), sim.scaled())),
+        params_(settings_.kinetics),
+        dt_(settings_.dt),
+        time_scale_(settings_.time_scale),
+        radius_(settings_.contact_radius),
+        normalisation_(settings_.normalisation) {}
 
   void begin_stage(Simulation& sim) override {
     Engine& e = sim.engine();
@@ -59,11 +81,7 @@ class Juxtacrine final : public Process {
     stage_steps_ = steps_;
     weights_valid_ = false;
     if (initialized_) return;
-    // x (1 + eps U(-1, 1)) for a, f and b of every cell, independently (keyed by cell id).
-    for (CellId c = 0; c < e.cells.size(); ++c) {
-      const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Signaling, 0, c});
-      for (std::size_t k = 0; k < 3; ++k) e.cells[c].signal[k] = initial_[k] * (1.0 + noise_ * (2.0 * u[k] - 1.0));
-    }
+    for (CellId c = 0; c < e.cells.size(); ++c) e.cells[c].signal = initial_species(settings_, sim.scenario().system.seed, c);
     initialized_ = true;
   }
 
@@ -136,9 +154,9 @@ class Juxtacrine final : public Process {
     return weights_;
   }
 
+  JuxtacrineSettings settings_;
   signaling::JuxtacrineParams params_;
-  Species initial_{};
-  double noise_, dt_, time_scale_;
+  double dt_, time_scale_;
   std::vector<double> radius_;  // r_m per cell type (m)
   signaling::Normalisation normalisation_;
   bool initialized_ = false;
