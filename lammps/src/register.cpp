@@ -6,6 +6,7 @@
 #include "fix_sem_membrane.h"
 #include "fix_sem_plate.h"
 #include "fix_sem_ramp.h"
+#include "fix_sem_walls.h"
 #include "force.h"
 #include "lammps.h"
 #include "modify.h"
@@ -21,6 +22,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/plate"] = &FixSemPlate::create;
   (*lmp->modify->fix_map)["sem/membrane"] = &FixSemMembrane::create;
   (*lmp->modify->fix_map)["sem/juxtacrine"] = &FixSemJuxtacrine::create;
+  (*lmp->modify->fix_map)["sem/walls"] = &FixSemWalls::create;
 }
 
 }  // namespace sempp::lammps

@@ -27,6 +27,9 @@ Noise noise_of(const NoiseDef& d) {
   return {T > 0 ? Noise::Mode::Temperature : Noise::Mode::Off, T, 0.0};
 }
 
+
+}  // namespace
+
 Wall wall_of(const WallDef& w, const Scenario& s, const std::vector<potentials::ScaledParams>& scaled) {
   const int t = std::max(0, s.type_index(w.type));
   Wall out;
@@ -40,8 +43,6 @@ Wall wall_of(const WallDef& w, const Scenario& s, const std::vector<potentials::
   out.law = {w.form, w.epsilon * scaled[t].u0, w.sigma * scaled[t].r_eq, w.cutoff * scaled[t].r_eq};
   return out;
 }
-
-}  // namespace
 
 std::vector<potentials::ScaledParams> scaled_parameters(const Scenario& s) {
   std::vector<potentials::ScaledParams> out;

@@ -121,6 +121,8 @@ class Simulation {
 // Engine parameters a scenario implies (for `sempp check` and tests).
 EngineConfig engine_config(const Scenario& s, std::vector<potentials::ScaledParams>& scaled);
 std::vector<potentials::ScaledParams> scaled_parameters(const Scenario& s);  // Eq. 6 per cell type
+// A wall of the scenario with its law in SI units (epsilon, sigma, cutoff scaled by its reference type).
+Wall wall_of(const WallDef& w, const Scenario& s, const std::vector<potentials::ScaledParams>& scaled);
 // The pair laws, with the intra- or inter-cell laws switched off (u0 = 0) when asked.
 PairTable pair_table(const Scenario& s, const std::vector<potentials::ScaledParams>& scaled, bool intra_on,
                      bool inter_on);
