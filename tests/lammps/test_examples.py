@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The examples of lammps/examples/ run as their headers say, on 2 MPI ranks: each folder's
 scenario becomes a data file (`sempp lammps-data`, after a native preparation where the example
-has one), `sempp-lammps` runs its input script to the end (the colony shortened with -var steps),
+has one), `sempp-lammps` runs its input script to the end (the colony and the juxtacrine tissue
+shortened with -var steps),
 and a dump written at the end converts back (`sempp from-lammps`) with every atom.
 
 usage: test_examples.py SEMPP SEMPP_LAMMPS SOURCE_DIR
@@ -76,6 +77,20 @@ class Examples(unittest.TestCase):
         self.assertGreater(load3, 0.005)                       # it creeps under the load ...
         self.assertGreater(load2 - load1, load3 - load2)       # ... at a falling rate
         self.assertLess(end, 0.5 * load3)                      # and recovers without it
+
+    def test_juxtacrine(self):
+        # 2 s of native equilibration, 200 min of held signaling: a pattern grows from the contacts alone.
+        atoms, loops, log = self.run_example(
+            "juxtacrine", "juxtacrine.toml", "in.juxtacrine",
+            ["--state", "prep/checkpoint/state.ckpt", "-o", "juxtacrine.data"],
+            prepare=["run", "juxtacrine.toml", "--out", "prep", "--threads", "1",
+                     "--set", "stages.equilibrate.duration=2"], extra=["-var", "steps", "2000"])
+        self.assertEqual(loops, [("2000", str(atoms))])
+        rows = {int(s): (float(t), float(i)) for s, t, i in
+                re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+\S+\s*$", log, re.M)}
+        self.assertEqual(rows[2000][0], 200.0)   # signaling minutes: one RK4 step of 0.1 min per step
+        self.assertLess(rows[0][1], 1e-6)        # uniform at the start
+        self.assertGreater(rows[2000][1], 100.0)  # a pattern after 200 min
 
 
 if __name__ == "__main__":
