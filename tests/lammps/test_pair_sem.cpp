@@ -88,32 +88,49 @@ void write_data(const Fixture& fx) {
   io::write_file_atomic(fx.data, io::lammps_data(fx.sim->engine(), "sempp test configuration", 1e-5));
 }
 
+// A quiet LAMMPS instance with sempp's styles.
+LAMMPS_NS::LAMMPS* open_lammps(MPI_Comm comm) {
+  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
+  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), comm);
+  sempp::lammps::register_styles(lmp);
+  return lmp;
+}
+
+// The commands that read `data` (a sempp lammps-data file) with its property columns and set
+// pair_style sem for `scenario`.
+std::vector<std::string> read_commands(const std::string& data, const std::string& scenario, int dim = 3,
+                                       const std::string& boundary = "f f f") {
+  return {"units si", "dimension " + std::to_string(dim), "atom_style molecular", "boundary " + boundary,
+          "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration "
+          "ghost yes",
+          "read_data " + data + " fix props NULL Properties", "pair_style sem " + scenario, "pair_coeff * *",
+          "mass * 1.0"};
+}
+
+// `columns` per-atom values v[i][0 .. columns) by atom id on rank 0, summed over ranks (each atom is
+// local on exactly one); ids up to the largest left (removed atoms leave gaps).
+std::vector<double> by_atom_id(LAMMPS_NS::LAMMPS* lmp, double** v, int columns) {
+  int largest = 0, n = 0;
+  for (int i = 0; i < lmp->atom->nlocal; ++i) largest = std::max(largest, static_cast<int>(lmp->atom->tag[i]));
+  MPI_Allreduce(&largest, &n, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  std::vector<double> mine(static_cast<std::size_t>(columns) * n, 0.0), all(mine.size());
+  for (int i = 0; i < lmp->atom->nlocal; ++i)
+    for (int a = 0; a < columns; ++a) mine[static_cast<std::size_t>(columns) * (lmp->atom->tag[i] - 1) + a] = v[i][a];
+  MPI_Reduce(mine.data(), all.data(), columns * n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  return all;
+}
+
 // Runs the data file through sempp-lammps: `steps` steps of fix sem/bd (0: forces only), with
 // `extra` commands before the run. Returns the per-atom forces or positions by atom id on rank 0.
 std::vector<double> run_lammps(const Fixture& fx, int steps, bool positions, const std::vector<std::string>& extra = {}) {
-  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
-  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), MPI_COMM_WORLD);
-  sempp::lammps::register_styles(lmp);
-  std::vector<std::string> script = {"units si", "atom_style molecular", "boundary f f f",
-                                     "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to "
-                                     "d_ramp_start d_ramp_duration ghost yes",
-                                     "read_data " + fx.data + " fix props NULL Properties",
-                                     "pair_style sem " + fx.scenario, "pair_coeff * *", "mass * 1.0",
-                                     "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"};  // boundary f: the data file pads the box
+  auto* lmp = open_lammps(MPI_COMM_WORLD);
+  std::vector<std::string> script = read_commands(fx.data, fx.scenario);  // boundary f: the data file pads the box
+  script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"});
   if (steps > 0) script.insert(script.end(), {"fix bd all sem/bd " + fx.scenario, "timestep 1e-3"});
   script.insert(script.end(), extra.begin(), extra.end());
   script.push_back("run " + std::to_string(steps));
   for (const std::string& line : script) lmp->input->one(line);
-  // Values by atom id, summed over ranks (each atom is local on exactly one); ids up to the
-  // largest left (removed atoms leave gaps).
-  int largest = 0, n = 0;
-  for (int i = 0; i < lmp->atom->nlocal; ++i) largest = std::max(largest, static_cast<int>(lmp->atom->tag[i]));
-  MPI_Allreduce(&largest, &n, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  std::vector<double> mine(3 * static_cast<std::size_t>(n), 0.0), all(mine.size());
-  double** v = positions ? lmp->atom->x : lmp->atom->f;
-  for (int i = 0; i < lmp->atom->nlocal; ++i)
-    for (int a = 0; a < 3; ++a) mine[3 * static_cast<std::size_t>(lmp->atom->tag[i] - 1) + a] = v[i][a];
-  MPI_Reduce(mine.data(), all.data(), 3 * n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  std::vector<double> all = by_atom_id(lmp, positions ? lmp->atom->x : lmp->atom->f, 3);
   delete lmp;
   return all;
 }
@@ -379,18 +396,14 @@ struct ColonyRun {
 };
 
 ColonyRun run_colony(MPI_Comm comm, const Fixture& fx, int steps, const std::string& dump) {
-  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
-  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), comm);
-  sempp::lammps::register_styles(lmp);
-  for (const std::string& line : std::vector<std::string>{
-           "units si", "atom_style molecular", "boundary f f f",
-           "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration ghost yes",
-           "read_data " + fx.data + " fix props NULL Properties", "pair_style sem " + fx.scenario, "pair_coeff * *",
-           "mass * 1.0", "neighbor 3e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
+  auto* lmp = open_lammps(comm);
+  std::vector<std::string> script = read_commands(fx.data, fx.scenario);
+  script.insert(script.end(), {
+           "neighbor 3e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
            "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp", "fix cycle all sem/cycle " + fx.scenario,
            "dump d all custom " + std::to_string(steps) + " " + dump + " id mol type x y z d_phi i_phistate d_radius",
-           "dump_modify d format float %.17g", "run " + std::to_string(steps)})
-    lmp->input->one(line);
+           "dump_modify d format float %.17g", "run " + std::to_string(steps)});
+  for (const std::string& line : script) lmp->input->one(line);
   ColonyRun out;
   auto* fix = lmp->modify->fix[lmp->modify->find_fix("cycle")];
   for (int k = 0; k < fix->size_vector; ++k) out.vector.push_back(fix->compute_vector(k));
@@ -521,9 +534,7 @@ TEST(FixSemPlate, CreepUnderLammpsFollowsTheNativeCreepRun) {
   }
   MPI_Bcast(&prep_steps, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
 
-  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
-  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), MPI_COMM_WORLD);
-  sempp::lammps::register_styles(lmp);
+  auto* lmp = open_lammps(MPI_COMM_WORLD);
   auto height = [&] {  // mean z of the top minus the bottom group
     double local[4] = {0.0, 0.0, 0.0, 0.0}, all[4];
     const int t = lmp->group->find("top"), b = lmp->group->find("bottom");
@@ -534,18 +545,16 @@ TEST(FixSemPlate, CreepUnderLammpsFollowsTheNativeCreepRun) {
     MPI_Allreduce(local, all, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     return all[0] / all[1] - all[2] / all[3];
   };
-  for (const std::string& line : std::vector<std::string>{
-           "units si", "atom_style molecular", "boundary f f f",
-           "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration ghost yes",
-           "read_data " + data + " fix props NULL Properties", "pair_style sem " + scenario, "pair_coeff * *", "mass * 1.0",
+  std::vector<std::string> script = read_commands(data, scenario);
+  script.insert(script.end(), {
            "neighbor 5.4e-7 bin", "neigh_modify every 1 delay 0 check yes", "reset_timestep " + std::to_string(prep_steps),
            "variable layer equal 2e-6",
            "region bottom block INF INF INF INF INF $(bound(all,zmin)+v_layer)",
            "region top block INF INF INF INF $(bound(all,zmax)-v_layer) INF", "group bottom region bottom",
            "group top region top", "group free subtract all bottom top", "timestep 1e-3",
            "fix bd free sem/bd " + scenario, "fix plate top sem/plate " + scenario, "run 1000", "unfix plate",
-           "fix plate top sem/plate " + scenario + " stress 15"})
-    lmp->input->one(line);
+           "fix plate top sem/plate " + scenario + " stress 15"});
+  for (const std::string& line : script) lmp->input->one(line);
   const double lammps_h0 = height();
   lmp->input->one("run 3000");
   auto* plate = lmp->modify->fix[lmp->modify->find_fix("plate")];
@@ -593,28 +602,14 @@ interval = 0.005
 
 // The fix's per-atom array (membrane, nx, ny, nz) by atom id on rank 0 after `steps` thermal steps.
 std::vector<double> membrane_by_lammps(const Fixture& fx, int dim, int steps, double ghost_cutoff) {
-  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
-  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), MPI_COMM_WORLD);
-  sempp::lammps::register_styles(lmp);
-  std::vector<std::string> script = {"units si", "dimension " + std::to_string(dim), "atom_style molecular",
-                                     dim == 2 ? "boundary f f p" : "boundary f f f",
-                                     "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to "
-                                     "d_ramp_start d_ramp_duration ghost yes",
-                                     "read_data " + fx.data + " fix props NULL Properties",
-                                     "pair_style sem " + fx.scenario, "pair_coeff * *", "mass * 1.0",
-                                     "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes",
-                                     "comm_modify cutoff " + std::to_string(ghost_cutoff),
-                                     "fix bd all sem/bd " + fx.scenario, "timestep 1e-3",
-                                     "fix membrane all sem/membrane " + fx.scenario, "run " + std::to_string(steps)};
+  auto* lmp = open_lammps(MPI_COMM_WORLD);
+  std::vector<std::string> script = read_commands(fx.data, fx.scenario, dim, dim == 2 ? "f f p" : "f f f");
+  script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes",
+                               "comm_modify cutoff " + std::to_string(ghost_cutoff), "fix bd all sem/bd " + fx.scenario,
+                               "timestep 1e-3", "fix membrane all sem/membrane " + fx.scenario,
+                               "run " + std::to_string(steps)});
   for (const std::string& line : script) lmp->input->one(line);
-  int largest = 0, n = 0;
-  for (int i = 0; i < lmp->atom->nlocal; ++i) largest = std::max(largest, static_cast<int>(lmp->atom->tag[i]));
-  MPI_Allreduce(&largest, &n, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  std::vector<double> mine(4 * static_cast<std::size_t>(n), 0.0), all(mine.size());
-  double** flags = lmp->modify->fix[lmp->modify->find_fix("membrane")]->array_atom;
-  for (int i = 0; i < lmp->atom->nlocal; ++i)
-    for (int a = 0; a < 4; ++a) mine[4 * static_cast<std::size_t>(lmp->atom->tag[i] - 1) + a] = flags[i][a];
-  MPI_Reduce(mine.data(), all.data(), 4 * n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  std::vector<double> all = by_atom_id(lmp, lmp->modify->fix[lmp->modify->find_fix("membrane")]->array_atom, 4);
   delete lmp;
   return all;
 }
@@ -727,15 +722,9 @@ processes = ["juxtacrine"]
 // with `moving` thermal Brownian steps of 1 ms counted from `start` (the native step count).
 std::vector<signaling::Species> juxtacrine_by_lammps(const Fixture& fx, int steps, bool membrane, bool moving = false,
                                                      long start = 0) {
-  const char* args[] = {"sempp-lammps", "-log", "none", "-screen", "none"};
-  auto* lmp = new LAMMPS_NS::LAMMPS(5, const_cast<char**>(args), MPI_COMM_WORLD);
-  sempp::lammps::register_styles(lmp);
-  std::vector<std::string> script = {"units si", "dimension 2", "atom_style molecular", "boundary p p p",
-                                     "fix props all property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to "
-                                     "d_ramp_start d_ramp_duration ghost yes",
-                                     "read_data " + fx.data + " fix props NULL Properties",
-                                     "pair_style sem " + fx.scenario, "pair_coeff * *", "mass * 1.0",
-                                     "neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"};
+  auto* lmp = open_lammps(MPI_COMM_WORLD);
+  std::vector<std::string> script = read_commands(fx.data, fx.scenario, 2, "p p p");
+  script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes"});
   if (moving)
     script.insert(script.end(), {"fix bd all sem/bd " + fx.scenario, "timestep 1e-3",
                                  "reset_timestep " + std::to_string(start)});
