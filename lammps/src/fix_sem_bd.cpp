@@ -6,6 +6,7 @@
 #include "domain.h"
 #include "error.h"
 #include "sempp/io/scenario_file.hpp"
+#include "property_columns.hpp"
 #include "update.h"
 
 namespace sempp::lammps {
@@ -39,12 +40,6 @@ void FixSemBd::init() {
   if (atom->ntypes > static_cast<int>(dynamics_->sce_drag.size()))
     fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(dynamics_->sce_drag.size()) +
          " cell types");
-}
-
-const double* nucleus_radius(Atom* atom) {
-  int flag = 0, cols = 0;
-  const int k = atom->find_custom("radius", flag, cols);
-  return k >= 0 && flag == 1 && cols == 0 ? atom->dvector[k] : nullptr;
 }
 
 // After the forces at t: y(t + dt) = y(t) + (dt / eta) F + sqrt(2 D dt) xi. LAMMPS counts the

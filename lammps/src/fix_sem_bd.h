@@ -29,8 +29,4 @@ class FixSemBd : public LAMMPS_NS::Fix {
   std::unique_ptr<ScenarioDynamics> dynamics_;
 };
 
-// d_radius of fix property/atom (nuclei: > 0), or null without it. Look it up when used: the
-// column moves when atoms are inserted (fix sem/cycle) and the arrays grow.
-const double* nucleus_radius(LAMMPS_NS::Atom* atom);
-
 }  // namespace sempp::lammps

@@ -21,6 +21,7 @@
 #include "sempp/sim/processes/cell_cycle.hpp"
 #include "sempp/sim/processes/common.hpp"
 #include "sempp/sim/simulation.hpp"
+#include "property_columns.hpp"
 #include "update.h"
 
 namespace sempp::lammps {
@@ -140,13 +141,12 @@ int FixSemCycle::setmask() { return FixConst::PRE_EXCHANGE | FixConst::POST_FORC
 
 void FixSemCycle::bind_columns() {
   auto column = [&](const char* name, int want) -> void* {
-    int flag = 0, cols = 0;
-    const int k = atom->find_custom(name, flag, cols);
-    if (k < 0 || flag != want || cols != 0)
+    void* found = want ? static_cast<void*>(real_column(atom, name)) : static_cast<void*>(integer_column(atom, name));
+    if (!found)
       fail(std::string("needs the per-atom value ") + (want ? "d_" : "i_") + name +
            " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
            "see lammps/README.md)");
-    return want ? static_cast<void*>(atom->dvector[k]) : static_cast<void*>(atom->ivector[k]);
+    return found;
   };
   phi_ = static_cast<double*>(column("phi", 1));
   radius_ = static_cast<double*>(column("radius", 1));

@@ -14,6 +14,7 @@
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/signaling/juxtacrine.hpp"
 #include "sempp/sim/simulation.hpp"
+#include "property_columns.hpp"
 #include "update.h"
 
 namespace sempp::lammps {
@@ -117,10 +118,8 @@ bool FixSemJuxtacrine::moved_since_weights() {
 // The contact elements of every rank, in atom id order, and their weights (as the native
 // membrane_contact_weights: flagged membrane SCEs, and the single SCE of a one-element cell).
 void FixSemJuxtacrine::compute_weights() {
-  int flag = 0, cols = 0;
-  const int k = atom->find_custom("radius", flag, cols);
-  if (k < 0 || flag != 1 || cols != 0) fail("needs the per-atom value d_radius (fix property/atom; lammps/README.md)");
-  const double* radius = atom->dvector[k];
+  const double* radius = nucleus_radius(atom);
+  if (!radius) fail("needs the per-atom value d_radius (fix property/atom; lammps/README.md)");
   const std::size_t cells = species_.size();
   std::vector<int> mine(cells, 0), sces(cells, 0), flagged(cells, 0);
   double** membrane = membrane_ ? membrane_->array_atom : nullptr;

@@ -16,6 +16,7 @@
 #include "sempp/neighbors/cell_grid.hpp"
 #include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/simulation.hpp"
+#include "property_columns.hpp"
 #include "update.h"
 
 namespace sempp::lammps {
@@ -74,12 +75,11 @@ void FixSemMembrane::end_of_step() {
 
 void FixSemMembrane::detect() {
   auto column = [&](const char* name) {
-    int flag = 0, cols = 0;
-    const int k = atom->find_custom(name, flag, cols);
-    if (k < 0 || flag != 1 || cols != 0)
+    double* found = real_column(atom, name);
+    if (!found)
       fail(std::string("needs the per-atom value d_") + name + " with ghosts (fix property/atom d_phi i_phistate " +
            "d_radius ... ghost yes; see lammps/README.md)");
-    return atom->dvector[k];
+    return found;
   };
   const double* phi = column("phi");
   const double* radius = column("radius");

@@ -11,6 +11,7 @@
 #include "exchange.hpp"
 #include "fix_sem_bd.h"
 #include "modify.h"
+#include "property_columns.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
 #include "update.h"

@@ -8,6 +8,7 @@
 #include "group.h"
 #include "input.h"
 #include "sempp/core/element_store.hpp"
+#include "property_columns.hpp"
 #include "update.h"
 
 namespace sempp::lammps {
@@ -33,12 +34,11 @@ void FixSemRamp::fail(const std::string& message) { error->all(FLERR, std::strin
 int FixSemRamp::setmask() { return FixConst::PRE_FORCE | FixConst::END_OF_STEP; }
 
 double* FixSemRamp::dvector(const char* name) {
-  int flag = 0, cols = 0;
-  const int k = atom->find_custom(name, flag, cols);
-  if (k < 0 || flag != 1 || cols != 0)
+  double* column = real_column(atom, name);
+  if (!column)
     fail(std::string("needs the per-atom value d_") + name + " (fix property/atom d_phi i_phistate d_radius, and " +
          "d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; see lammps/README.md)");
-  return atom->dvector[k];
+  return column;
 }
 
 void FixSemRamp::init() {
@@ -47,10 +47,8 @@ void FixSemRamp::init() {
   to_ = dvector("ramp_to");
   start_ = dvector("ramp_start");
   duration_ = dvector("ramp_duration");
-  int flag = 0, cols = 0;
-  const int k = atom->find_custom("phistate", flag, cols);
-  if (k < 0 || flag != 0 || cols != 0) fail("needs the per-atom value i_phistate (fix property/atom)");
-  state_ = atom->ivector[k];
+  state_ = integer_column(atom, "phistate");
+  if (!state_) fail("needs the per-atom value i_phistate (fix property/atom)");
 }
 
 // t of the step about to be taken: LAMMPS counts it from 1, the native clock from 0.

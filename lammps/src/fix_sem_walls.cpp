@@ -8,6 +8,7 @@
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "property_columns.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
 
@@ -49,15 +50,9 @@ void FixSemWalls::init() {
     fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
 }
 
-const double* FixSemWalls::nucleus_radius() const {
-  int flag = 0, cols = 0;
-  const int k = atom->find_custom("radius", flag, cols);
-  return k >= 0 && flag == 1 && cols == 0 ? atom->dvector[k] : nullptr;
-}
-
 // As at a native stage's start: an SCE behind a wall would be shot back with an enormous force.
 void FixSemWalls::setup(int vflag) {
-  const double* radius = nucleus_radius();
+  const double* radius = nucleus_radius(atom);
   for (const Wall& w : walls_) {
     int behind = 0, all = 0;
     for (int i = 0; i < atom->nlocal; ++i)
@@ -71,7 +66,7 @@ void FixSemWalls::setup(int vflag) {
 }
 
 void FixSemWalls::post_force(int) {
-  const double* radius = nucleus_radius();
+  const double* radius = nucleus_radius(atom);
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit) || (radius && radius[i] > 0.0)) continue;
     const Vec3 x{atom->x[i][0], atom->x[i][1], atom->x[i][2]};
@@ -82,7 +77,7 @@ void FixSemWalls::post_force(int) {
 }
 
 double FixSemWalls::compute_scalar() {
-  const double* radius = nucleus_radius();
+  const double* radius = nucleus_radius(atom);
   double mine = 0.0, all = 0.0;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit) || (radius && radius[i] > 0.0)) continue;

@@ -26,7 +26,6 @@ class FixSemWalls : public LAMMPS_NS::Fix {
 
  private:
   [[noreturn]] void fail(const std::string& message);
-  const double* nucleus_radius() const;  // d_radius, or null
 
   std::vector<Wall> walls_;
   int dim_ = 3;

@@ -6,6 +6,7 @@
 
 #include "atom.h"
 #include "error.h"
+#include "property_columns.hpp"
 #include "fix_sem_bd.h"
 #include "fix_sem_cycle.h"
 #include "force.h"
@@ -68,20 +69,15 @@ void PairSem::coeff(int narg, char** arg) {
 }
 
 void PairSem::bind_columns() {
-  int flag = 0, cols = 0;
-  const int iphi = atom->find_custom("phi", flag, cols);
-  phi_ = iphi >= 0 && flag == 1 && cols == 0 ? atom->dvector[iphi] : nullptr;
-  const int istate = atom->find_custom("phistate", flag, cols);
-  phi_state_ = istate >= 0 && flag == 0 && cols == 0 ? atom->ivector[istate] : nullptr;
+  phi_ = real_column(atom, "phi");
+  phi_state_ = integer_column(atom, "phistate");
   radius_ = nucleus_radius(atom);
 }
 
 void PairSem::init_style() {
   if (!atom->molecule_flag) fail("needs molecule ids (the cell of each element): use an atom style with molecules");
   bind_columns();
-  int flag = 0, cols = 0;
-  const int ito = atom->find_custom("ramp_to", flag, cols);
-  const double* ramp_to = ito >= 0 && flag == 1 && cols == 0 ? atom->dvector[ito] : nullptr;
+  const double* ramp_to = real_column(atom, "ramp_to");
   // The range of the farthest-reaching pair present: phi above 1 (swelling, with the native lists'
   // cap; a ramp's target included, fix sem/ramp; the swelling of fix sem/cycle) and the largest
   // nucleus extend it.
