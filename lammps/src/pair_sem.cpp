@@ -2,18 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
+#include <limits>
+#include <vector>
 
 #include "atom.h"
 #include "error.h"
-#include "property_columns.hpp"
 #include "fix_sem_bd.h"
 #include "fix_sem_cycle.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
+#include "property_columns.hpp"
 #include "sempp/forces/pair_resolve.hpp"
+#include "sempp/forces/short_kernel.hpp"
+#include "sempp/forces/simd.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/neighbors/verlet_list.hpp"
 #include "sempp/sim/simulation.hpp"
@@ -102,6 +107,7 @@ void PairSem::init_style() {
         reach_ = std::max({reach_, potentials::cutoff_radius(law, pair_phi),
                            2.0 * global[1] - law.r_eq + potentials::cutoff_radius(law, pair_phi)});
       }
+  laws_ = std::make_unique<LawArrays>(table_);  // the laws of two steady SCEs at phi = 1
   Pair::init_style();  // the default half list
 }
 
@@ -126,24 +132,106 @@ void PairSem::compute(int eflag, int vflag) {
     m.kind = m.radius > 0.0 ? ElementKind::Nucleus : ElementKind::Sce;
     return m;
   };
+  // Pairs of steady SCEs at phi = 1 (most pairs) are batched per row for the vectorised law
+  // (add_batch); the rest, and all pairs on energy / virial steps, are resolved pair by pair.
+  auto plain = [&](int i) {
+    return (!phi_ || phi_[i] == 1.0) && (!phi_state_ || phi_state_[i] == 0) && (!radius_ || radius_[i] <= 0.0);
+  };
+  // What the loop reads of every local and ghost atom, packed in one 32-byte record.
+  const int all = nlocal + atom->nghost;
+  sites_.resize(static_cast<std::size_t>(all));
+  for (int j = 0; j < all; ++j) {
+    if (molecule[j] > std::numeric_limits<std::int32_t>::max()) fail("molecule ids above 2^31 - 1 are not supported");
+    sites_[j] = {x[j][0], x[j][1], x[j][2], static_cast<std::int32_t>(molecule[j]), static_cast<std::int16_t>(type[j] - 1),
+                 static_cast<std::int16_t>(plain(j) && !evflag)};
+  }
+  const double reach2 = reach_ * reach_;
+  auto resolved = [&](int i, const PairMember& mi, int j, double dx, double dy, double dz, double r2) {
+    const ResolvedPair p = resolve_pair(table_, mi, member(j));
+    const double rc = pair_cutoff(p);
+    if (r2 >= rc * rc) return;
+    const double fpair = pair_force_over_r(p, r2);  // force on i = fpair (x_i - x_j)
+    f[i][0] += fpair * dx, f[i][1] += fpair * dy, f[i][2] += fpair * dz;
+    if (newton || j < nlocal) f[j][0] -= fpair * dx, f[j][1] -= fpair * dy, f[j][2] -= fpair * dz;
+    if (evflag) ev_tally(i, j, nlocal, newton, eflag ? pair_energy(p, r2) : 0.0, 0.0, fpair, dx, dy, dz);
+  };
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
+    const Site& si = sites_[i];
     const PairMember mi = member(i);
     const int* jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+    const int m = list->numneigh[i];
+    if (si.plain) {
+      row_simd(i, jlist, m, f, nlocal, newton, [&](int j, double dx, double dy, double dz, double r2) {
+        if (r2 < reach2) resolved(i, mi, j, dx, dy, dz, r2);
+      });
+      continue;
+    }
+    for (int jj = 0; jj < m; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const Site& sj = sites_[j];
+      const double dx = si.x - sj.x, dy = si.y - sj.y, dz = si.z - sj.z;
       const double r2 = dx * dx + dy * dy + dz * dz;
-      const ResolvedPair p = resolve_pair(table_, mi, member(j));
-      const double rc = pair_cutoff(p);
-      if (r2 >= rc * rc) continue;
-      const double fpair = pair_force_over_r(p, r2);  // force on i = fpair (x_i - x_j)
-      f[i][0] += fpair * dx, f[i][1] += fpair * dy, f[i][2] += fpair * dz;
-      if (newton || j < nlocal) f[j][0] -= fpair * dx, f[j][1] -= fpair * dy, f[j][2] -= fpair * dz;
-      if (evflag) ev_tally(i, j, nlocal, newton, eflag ? pair_energy(p, r2) : 0.0, 0.0, fpair, dx, dy, dz);
+      if (r2 < reach2) resolved(i, mi, j, dx, dy, dz, r2);  // else in the list's skin
     }
   }
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+// Row i of a steady phi = 1 SCE, kLanes neighbours at a time with the native kernel's law and exp
+// (forces/short_kernel.hpp, kUnitPhi): F/r = force_pref E (2E - alpha), E = exp(rho - rho k r^2),
+// zero beyond r_c. A neighbour that is not a steady phi = 1 SCE goes to `other` (j, d, r^2).
+template <class Other>
+void PairSem::row_simd(int i, const int* jlist, int m, double** f, int nlocal, int newton, Other&& other) {
+  using simd::vd;
+  using simd::vi;
+  constexpr int W = simd::kLanes;
+  const LawArrays& L = *laws_;
+  const Site& si = sites_[i];
+  const int n = L.types;
+  vd fx{}, fy{}, fz{};
+  for (int k = 0; k < m; k += W) {
+    int js[W];
+    const double* rec[W];
+    for (int l = 0; l < W; ++l) {
+      js[l] = k + l < m ? jlist[k + l] & NEIGHMASK : i;  // past the row: i itself, masked below
+      rec[l] = &sites_[js[l]].x;
+    }
+    vd xj, yj, zj, qj;
+    simd::load_transposed(rec, xj, yj, zj, qj);
+    const vd dx = si.x - xj, dy = si.y - yj, dz = si.z - zj;
+    const vd r2 = dx * dx + dy * dy + dz * dz;
+    const vi bits = (vi)qj;  // Site's molecule (bits 0-31), type (32-47), plain (48-63)
+    const vi same = (bits & 0xffffffffLL) == static_cast<std::int64_t>(si.molecule);
+    const vi tj = (bits >> 32) & 0xffffLL;
+    const vi plain = ((bits >> 48) & 0xffffLL) != 0;
+    vd rho, rho_k, pref, alpha, rc2;
+    if (n == 1) {  // law 0: intra, law 1: inter
+      auto pick = [&](const std::vector<double>& c) { return simd::select(same, simd::broadcast(c[0]), simd::broadcast(c[1])); };
+      rho = pick(L.rho), rho_k = pick(L.rho_k), pref = pick(L.pref), alpha = pick(L.alpha), rc2 = pick(L.rc2);
+    } else {
+      for (int l = 0; l < W; ++l) {
+        const auto law = static_cast<std::size_t>(same[l] ? si.type : n + si.type * n + tj[l]);
+        rho[l] = L.rho[law], rho_k[l] = L.rho_k[law], pref[l] = L.pref[law], alpha[l] = L.alpha[law], rc2[l] = L.rc2[law];
+      }
+    }
+    const vd e = simd::exp(rho - rho_k * r2);
+    vi valid;
+    for (int l = 0; l < W; ++l) valid[l] = k + l < m ? -1 : 0;
+    const vi ok = valid & plain & (r2 < rc2);
+    const vd fr = simd::select(ok, pref * e * (2.0 * e - alpha), vd{});
+    fx += fr * dx, fy += fr * dy, fz += fr * dz;
+    for (int l = 0; l < W; ++l) {
+      if (!valid[l]) break;
+      const int j = js[l];
+      if (!plain[l]) {
+        other(j, dx[l], dy[l], dz[l], r2[l]);
+      } else if (ok[l] && (newton || j < nlocal)) {
+        f[j][0] -= fr[l] * dx[l], f[j][1] -= fr[l] * dy[l], f[j][2] -= fr[l] * dz[l];
+      }
+    }
+  }
+  f[i][0] += simd::sum(fx), f[i][1] += simd::sum(fy), f[i][2] += simd::sum(fz);
 }
 
 }  // namespace sempp::lammps

@@ -13,11 +13,14 @@
 // radius (> 0: a nucleus element) come from property/atom vectors d_phi, i_phistate, d_radius
 // when they exist. The reach covers the phi of the atoms present (and the targets of their ramps),
 // the largest nucleus, and the swelling fix sem/cycle will apply. Units: `units si` (m, J, N).
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pair.h"
 #include "sempp/forces/pair_table.hpp"
+#include "sempp/forces/short_kernel.hpp"
 
 namespace sempp::lammps {
 
@@ -47,6 +50,16 @@ class PairSem : public LAMMPS_NS::Pair {
   PairTable table_;
   std::string scenario_path_;
   double reach_ = 0.0;  // largest interaction range of any pair present (m)
+  template <class Other>
+  void row_simd(int i, const int* jlist, int m, double** f, int nlocal, int newton, Other&& other);
+  struct Site {  // an atom as the loop reads it (32 bytes)
+    double x, y, z;
+    std::int32_t molecule;
+    std::int16_t type;   // atom type - 1
+    std::int16_t plain;  // a steady SCE at phi = 1, batched (not on energy / virial steps)
+  };
+  std::vector<Site> sites_;          // local and ghost atoms, packed at each compute
+  std::unique_ptr<LawArrays> laws_;  // per law index: the coefficients of the vectorised law
 };
 
 }  // namespace sempp::lammps

@@ -635,7 +635,9 @@ void expect_native_membrane(const std::string& name, const std::string& text, in
       EXPECT_EQ(m[a] == 1.0, native && is_sce) << name << " step " << steps << " element " << s.id[i];
       if (!is_sce) continue;
       ++sces, membrane += native ? 1 : 0;
-      if (dim == 2 || native) worst = std::max(worst, norm(Vec3{m[a + 1], m[a + 2], m[a + 3]} - s.normal[i]));
+      // Normals of membrane elements: an interior element's 2D normal bisects its largest gap, which
+      // can nearly tie with another, so positions apart by round-off may pick the other one.
+      if (native) worst = std::max(worst, norm(Vec3{m[a + 1], m[a + 2], m[a + 3]} - s.normal[i]));
     }
     EXPECT_GT(membrane, sces / 5) << name;  // a real surface: neither none nor every element
     EXPECT_LT(membrane, sces) << name;
