@@ -1,6 +1,8 @@
 #pragma once
 // pair_style sem FILE: the SEM++ pair laws (F_m, F_p1, F_p2, nucleus; Eqs. 7-15) of the sempp
-// scenario FILE, evaluated by the native engine's own functions (forces/pair_resolve.hpp).
+// scenario FILE, evaluated by the native engine's own functions: rows of steady phi = 1 SCEs
+// kLanes neighbours at a time with the native kernel's law (forces/short_kernel.hpp), every other
+// pair, and all pairs on energy/virial steps, through forces/pair_resolve.hpp.
 //
 //   pair_style sem tissue.toml
 //   pair_coeff * *
