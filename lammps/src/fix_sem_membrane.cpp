@@ -12,6 +12,7 @@
 #include "domain.h"
 #include "error.h"
 #include "memory.h"
+#include "sempp/core/error.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/neighbors/cell_grid.hpp"
 #include "sempp/sim/processes/anatomy.hpp"
@@ -100,8 +101,8 @@ void FixSemMembrane::detect() {
   double needed = reach + ball, all_needed = 0.0;
   MPI_Allreduce(&needed, &all_needed, 1, MPI_DOUBLE, MPI_MAX, world);
   if (comm->get_comm_cutoff() < all_needed)
-    fail("the ghost cutoff " + std::to_string(comm->get_comm_cutoff()) + " m is shorter than the membrane " +
-         "neighbourhood plus a nucleus ball, " + std::to_string(all_needed) + " m: set comm_modify cutoff to at least that");
+    fail("the ghost cutoff " + format_double(comm->get_comm_cutoff()) + " m is shorter than the membrane " +
+         "neighbourhood plus a nucleus ball, " + format_double(all_needed) + " m: set comm_modify cutoff to at least that");
 
   // Ghosts carry their periodic images: the geometry is that of an open box.
   Box open;

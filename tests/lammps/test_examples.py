@@ -3,7 +3,8 @@
 scenario becomes a data file (`sempp lammps-data`, after a native preparation where the example
 has one), `sempp-lammps` runs its input script to the end (the colony and the juxtacrine tissue
 shortened with -var steps),
-and a dump written at the end converts back (`sempp from-lammps`) with every atom.
+and a dump written at the end converts back (`sempp from-lammps`) with every atom. The signaling
+fixes set up wrongly stop with messages that say what to change.
 
 usage: test_examples.py SEMPP SEMPP_LAMMPS SOURCE_DIR
 """
@@ -91,6 +92,40 @@ class Examples(unittest.TestCase):
         self.assertEqual(rows[2000][0], 200.0)   # signaling minutes: one RK4 step of 0.1 min per step
         self.assertLess(rows[0][1], 1e-6)        # uniform at the start
         self.assertGreater(rows[2000][1], 100.0)  # a pattern after 200 min
+
+    def test_signaling_errors(self):
+        # The juxtacrine example's tissue with the signaling fixes set up wrongly: each run stops at
+        # once with a message that says what to change.
+        work = tempfile.mkdtemp(prefix="sempp-lammps-errors-")
+        self.addCleanup(shutil.rmtree, work, True)
+        src = os.path.join(SOURCE, "lammps", "examples", "juxtacrine")
+        for f in os.listdir(src):
+            shutil.copy(os.path.join(src, f), work)
+        subprocess.run([SEMPP, "run", "juxtacrine.toml", "--out", "prep", "--threads", "1", "--set",
+                        "stages.equilibrate.duration=0.5"], cwd=work, capture_output=True, check=True)
+        subprocess.run([SEMPP, "lammps-data", "juxtacrine.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
+                        "juxtacrine.data"], cwd=work, capture_output=True, check=True)
+        script = open(os.path.join(work, "in.juxtacrine")).read()
+        membrane = re.search(r"^fix +membrane .*$", script, re.M).group(0)
+        signal = re.search(r"^fix +signal .*$", script, re.M).group(0)
+        without = script.replace(membrane, "")
+        cases = {
+            "no membrane fix": (without.replace("f_membrane[1] ", ""),
+                                "has several elements and none flagged membrane: define fix sem/membrane"),
+            "membrane after signaling": (without.replace(signal, signal + "\n" + membrane),
+                                         "define fix sem/membrane before this fix"),
+            "short ghost cutoff": (script.replace("neighbor        5e-7 bin", "neighbor        5e-7 bin\ncomm_modify cutoff 1e-7")
+                                   .replace("pair_style      sem juxtacrine.toml\npair_coeff      * *\n", ""),
+                                   "set comm_modify cutoff to at least"),
+        }
+        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1")
+        for name, (text, message) in cases.items():
+            with open(os.path.join(work, "in.bad"), "w") as fh:
+                fh.write(text)
+            p = subprocess.run([SEMPP_LAMMPS, "-in", "in.bad", "-var", "steps", "10", "-log", "none"], cwd=work,
+                               text=True, capture_output=True, env=env)
+            self.assertNotEqual(p.returncode, 0, name)
+            self.assertIn(message, p.stdout + p.stderr, name)
 
 
 if __name__ == "__main__":
