@@ -64,12 +64,7 @@ namespace {
 class Juxtacrine final : public Process {
  public:
   Juxtacrine(const ProcessConfig& c, Simulation& sim)
-      : settings_(juxtacrine_settings(c, sim.scenario(), sim.scaled())),
-        params_(settings_.kinetics),
-        dt_(settings_.dt),
-        time_scale_(settings_.time_scale),
-        radius_(settings_.contact_radius),
-        normalisation_(settings_.normalisation) {}
+      : s_(juxtacrine_settings(c, sim.scenario(), sim.scaled())) {}
 
   void begin_stage(Simulation& sim) override {
     Engine& e = sim.engine();
@@ -81,21 +76,21 @@ class Juxtacrine final : public Process {
     stage_steps_ = steps_;
     weights_valid_ = false;
     if (initialized_) return;
-    for (CellId c = 0; c < e.cells.size(); ++c) e.cells[c].signal = initial_species(settings_, sim.scenario().system.seed, c);
+    for (CellId c = 0; c < e.cells.size(); ++c) e.cells[c].signal = initial_species(s_, sim.scenario().system.seed, c);
     initialized_ = true;
   }
 
   void step(Simulation& sim) override {
     Engine& e = sim.engine();
-    const double elapsed = time_scale_ * (e.time() - stage_time_);
-    const auto due = stage_steps_ + static_cast<std::uint64_t>(std::floor(elapsed / dt_ + 1e-9));
+    const double elapsed = s_.time_scale * (e.time() - stage_time_);
+    const auto due = stage_steps_ + static_cast<std::uint64_t>(std::floor(elapsed / s_.dt + 1e-9));
     if (due <= steps_) return;
     const signaling::ContactWeights& w = weights(sim);
     std::vector<Species> x(e.cells.size());
     std::vector<bool> alive(e.cells.size());
     for (CellId c = 0; c < e.cells.size(); ++c) x[c] = e.cells.rows[c].signal, alive[c] = e.cells.rows[c].alive;
-    const double h = dt_ / signaling::kSecondsPerMinute;  // minutes
-    signaling::advance_signals(x, alive, w, params_, h, due - steps_, work_);
+    const double h = s_.dt / signaling::kSecondsPerMinute;  // minutes
+    signaling::advance_signals(x, alive, w, s_.kinetics, h, due - steps_, work_);
     steps_ = due;
     for (CellId c = 0; c < e.cells.size(); ++c) e.cells.rows[c].signal = x[c];
   }
@@ -125,7 +120,7 @@ class Juxtacrine final : public Process {
       for (std::size_t k = 0; k < 3; ++k) mean[k] += x[c][k];
       alive += 1.0;
     }
-    o.add_system("signal_time", static_cast<double>(steps_) * dt_ / signaling::kSecondsPerMinute);
+    o.add_system("signal_time", static_cast<double>(steps_) * s_.dt / signaling::kSecondsPerMinute);
     o.add_system("intensity", signaling::patterning_intensity(x, w));
     o.add_system("mean_a", alive > 0 ? mean[0] / alive : 0.0);
     o.add_system("mean_f", alive > 0 ? mean[1] / alive : 0.0);
@@ -145,7 +140,7 @@ class Juxtacrine final : public Process {
     const Engine& e = sim.engine();
     const std::uint64_t signature = e.elements.next_id() ^ (e.elements.live() << 32) ^ (e.cells.size() << 48);
     if (!weights_valid_ || signature != signature_ || e.moving_steps() != moving_steps_) {
-      weights_ = signaling::membrane_contact_weights(e.elements, e.cells.size(), e.config().box, radius_, normalisation_);
+      weights_ = signaling::membrane_contact_weights(e.elements, e.cells.size(), e.config().box, s_.contact_radius, s_.normalisation);
       weights_valid_ = true;
       signature_ = signature;
       moving_steps_ = e.moving_steps();
@@ -154,11 +149,7 @@ class Juxtacrine final : public Process {
     return weights_;
   }
 
-  JuxtacrineSettings settings_;
-  signaling::JuxtacrineParams params_;
-  double dt_, time_scale_;
-  std::vector<double> radius_;  // r_m per cell type (m)
-  signaling::Normalisation normalisation_;
+  JuxtacrineSettings s_;
   bool initialized_ = false;
   std::uint64_t steps_ = 0;        // RK4 steps taken in the run
   std::uint64_t stage_steps_ = 0;  // ... when the current stage began
