@@ -32,15 +32,24 @@ add_test(NAME cli_physics COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/c
 set_tests_properties(cli_physics PROPERTIES LABELS unit)
 
 # `sempp run` end to end: outputs, VTK frames, resume after SIGKILL, full disk, bad input, docs.
+# Time limits of the end-to-end tests, set for a Release build: under the sanitizers (-O1, ASan
+# and UBSan) the same runs take 30-40 times longer.
+if(SEMPP_SANITIZE)
+  set(SEMPP_SLOWDOWN 40)
+else()
+  set(SEMPP_SLOWDOWN 1)
+endif()
+math(EXPR SEMPP_TIMEOUT_300 "300 * ${SEMPP_SLOWDOWN}")
+math(EXPR SEMPP_TIMEOUT_600 "600 * ${SEMPP_SLOWDOWN}")
 add_test(NAME scenario_runs COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_run.py
                                     $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
+set_tests_properties(scenario_runs PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT ${SEMPP_TIMEOUT_600})
 sempp_test(test_ensemble unit/test_ensemble.cpp)
 target_link_libraries(test_ensemble PRIVATE sempp_io)
 # `sempp ensemble` end to end: seeds, variations, summary statistics, resume, failed runs, bad input.
 add_test(NAME cli_ensemble COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_ensemble.py
                                    $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_ensemble PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 300)
+set_tests_properties(cli_ensemble PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT ${SEMPP_TIMEOUT_300})
 sempp_test(test_anatomy unit/test_anatomy.cpp)
 sempp_test(test_render unit/test_render.cpp)
 target_link_libraries(test_render PRIVATE sempp_viz PkgConfig::CAIRO)
@@ -76,7 +85,7 @@ target_compile_definitions(test_juxtacrine PRIVATE SEMPP_SOURCE_DIR="${PROJECT_S
 sempp_test(test_creep unit/test_creep.cpp)
 add_test(NAME cli_creep COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_creep.py
                                 $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_creep PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 600)
+set_tests_properties(cli_creep PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT ${SEMPP_TIMEOUT_600})
 set_source_files_properties(unit/test_juxtacrine.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)  # Eigen's AVX-512 code
 
 # sempp-lammps (SEMPP_LAMMPS=ON): pair_style sem against the native forces on 1 and 2 MPI ranks.
