@@ -4,17 +4,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "exchange.hpp"
 #include "memory.h"
 #include "modify.h"
+#include "property_columns.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/signaling/juxtacrine.hpp"
 #include "sempp/sim/simulation.hpp"
-#include "property_columns.hpp"
 #include "update.h"
 
 namespace sempp::lammps {
@@ -22,8 +24,12 @@ namespace sempp::lammps {
 using namespace LAMMPS_NS;
 
 namespace {
-constexpr int kContactFields = 6;  // tag, x, y, z, cell, type
-}
+struct ContactAtom {  // a contact element, gathered from every rank
+  std::int64_t tag;
+  double x[3];
+  std::int32_t cell, type;
+};
+}  // namespace
 
 FixSemJuxtacrine::FixSemJuxtacrine(LAMMPS* host, int narg, char** arg) : Fix(host, narg, arg) {
   if (narg != 4) fail("expected fix ID all sem/juxtacrine FILE");
@@ -129,35 +135,24 @@ void FixSemJuxtacrine::compute_weights() {
     if (radius[i] == 0.0) ++mine[c];
   }
   MPI_Allreduce(mine.data(), sces.data(), static_cast<int>(cells), MPI_INT, MPI_SUM, world);
-  std::vector<double> local;
+  std::vector<ContactAtom> local;
   std::fill(mine.begin(), mine.end(), 0);
   for (int i = 0; i < atom->nlocal; ++i) {
     const auto c = static_cast<std::size_t>(atom->molecule[i] - 1);
     const bool is_membrane = membrane && membrane[i][0] == 1.0;
     if (radius[i] != 0.0 || (!is_membrane && sces[c] != 1)) continue;
     if (is_membrane) ++mine[c];
-    local.insert(local.end(), {static_cast<double>(atom->tag[i]), atom->x[i][0], atom->x[i][1], atom->x[i][2],
-                               static_cast<double>(c), static_cast<double>(atom->type[i] - 1)});
+    local.push_back({atom->tag[i], {atom->x[i][0], atom->x[i][1], atom->x[i][2]}, static_cast<std::int32_t>(c),
+                     atom->type[i] - 1});
   }
   MPI_Allreduce(mine.data(), flagged.data(), static_cast<int>(cells), MPI_INT, MPI_SUM, world);
   for (std::size_t c = 0; c < cells; ++c)
     if (sces[c] > 1 && flagged[c] == 0)
       fail("cell " + std::to_string(c) + " has several elements and none flagged membrane: define fix sem/membrane");
 
-  int nprocs = 1;
-  MPI_Comm_size(world, &nprocs);
-  const int count = static_cast<int>(local.size());
-  std::vector<int> counts(nprocs), offsets(nprocs, 0);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int r = 1; r < nprocs; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(static_cast<std::size_t>(offsets.back() + counts.back()));
-  MPI_Allgatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
-  const std::size_t n = all.size() / kContactFields;
-  std::vector<std::size_t> order(n);
-  for (std::size_t e = 0; e < n; ++e) order[e] = e;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return all[kContactFields * a] < all[kContactFields * b];
-  });
+  std::vector<ContactAtom> all = gather_to_all(world, local);
+  std::sort(all.begin(), all.end(), [](const ContactAtom& a, const ContactAtom& b) { return a.tag < b.tag; });
+  const std::size_t n = all.size();
 
   Box box;
   box.dim = dim_;
@@ -169,10 +164,9 @@ void FixSemJuxtacrine::compute_weights() {
   std::vector<std::uint32_t> cell(n);
   std::vector<double> reach(n);
   for (std::size_t e = 0; e < n; ++e) {
-    const double* v = &all[kContactFields * order[e]];
-    position[e] = box.wrap({v[1], v[2], dim_ == 2 ? 0.0 : v[3]});
-    cell[e] = static_cast<std::uint32_t>(v[4]);
-    reach[e] = settings_.contact_radius[static_cast<std::size_t>(v[5])];
+    position[e] = box.wrap({all[e].x[0], all[e].x[1], dim_ == 2 ? 0.0 : all[e].x[2]});
+    cell[e] = static_cast<std::uint32_t>(all[e].cell);
+    reach[e] = settings_.contact_radius[static_cast<std::size_t>(all[e].type)];
   }
   weights_ = signaling::contact_weights(position, cell, reach, cells, box, settings_.normalisation);
   alive_.assign(cells, false);

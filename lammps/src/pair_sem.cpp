@@ -132,8 +132,8 @@ void PairSem::compute(int eflag, int vflag) {
     m.kind = m.radius > 0.0 ? ElementKind::Nucleus : ElementKind::Sce;
     return m;
   };
-  // Pairs of steady SCEs at phi = 1 (most pairs) are batched per row for the vectorised law
-  // (add_batch); the rest, and all pairs on energy / virial steps, are resolved pair by pair.
+  // Rows of steady SCEs at phi = 1 (most pairs) go through the vectorised law (row_simd); the
+  // rest, and all pairs on energy / virial steps, are resolved pair by pair.
   auto plain = [&](int i) {
     return (!phi_ || phi_[i] == 1.0) && (!phi_state_ || phi_state_[i] == 0) && (!radius_ || radius_[i] <= 0.0);
   };
