@@ -278,6 +278,32 @@ TEST(Shape, EllipseAndEllipsoidOfKnownAxes) {
   }
 }
 
+TEST(Shape, MergedPartialSumsFitTheSameShape) {
+  // A cell's positions split among three holders (as MPI ranks hold them), each summed about its
+  // own first position, merged: the same centroid, axis and elongation as one pass over them all,
+  // in a periodic box too (the cell straddles its boundary).
+  for (int dim : {2, 3}) {
+    Box box;
+    box.dim = dim;
+    box.boundary = {Boundary::Periodic, Boundary::Periodic, Boundary::Periodic};
+    box.lo = {0.0, 0.0, 0.0}, box.hi = {40.0, 40.0, 40.0};
+    std::vector<Vec3> all;
+    for (std::uint64_t k = 0; k < 300; ++k) {
+      const auto u = rng::normals({9, rng::Stream::Initialization, k, 1});
+      all.push_back(box.wrap(Vec3{39.5 + 2.0 * u[0], 3.0 + 0.7 * u[1] + 0.4 * u[0], dim == 3 ? 1.2 * u[2] : 0.0}));
+    }
+    cell::ShapeSums parts[3], merged;
+    for (std::size_t k = 0; k < all.size(); ++k) parts[(k * 7) % 3].add(box, all[k]);
+    for (const auto& p : parts) merged.merge(box, p);
+    const cell::Shape one = cell::fit_shape(all, box), two = merged.shape(box);
+    EXPECT_EQ(two.elements, one.elements);
+    EXPECT_LT(norm(box.minimum_image(two.centroid - one.centroid)), 1e-12) << dim << "D";
+    EXPECT_NEAR(std::abs(dot(two.major, one.major)), 1.0, 1e-12) << dim << "D";
+    EXPECT_NEAR(two.elongation, one.elongation, 1e-12 * one.elongation) << dim << "D";
+    EXPECT_GT(one.elongation, 1.5);  // a clearly oriented shape: the axis test means something
+  }
+}
+
 TEST(Shape, StretchedCellPolarityFollowsTheStretch) {
   auto e = equilibrated_cell(3, 400, 3000);
   ElementStore& s = e->elements;

@@ -202,49 +202,57 @@ void count_density(ElementStore& s, const neighbors::VerletList& list, const Box
   }
 }
 
-namespace {
 
-// Sums of one cell's element positions about its first element, then the fitted shape.
-struct ShapeSums {
-  Vec3 ref{}, sum{};
-  std::array<double, 6> second{};  // xx yy zz xy xz yz
-  std::uint32_t n = 0;
+void ShapeSums::add(const Box& box, const Vec3& y) {
+  if (n == 0) ref = y;
+  const Vec3 d = separation(box, y, ref);
+  sum += d;
+  second[0] += d.x * d.x, second[1] += d.y * d.y, second[2] += d.z * d.z;
+  second[3] += d.x * d.y, second[4] += d.x * d.z, second[5] += d.y * d.z;
+  ++n;
+}
 
-  void add(const Box& box, const Vec3& y) {
-    if (n == 0) ref = y;
-    const Vec3 d = separation(box, y, ref);
-    sum += d;
-    second[0] += d.x * d.x, second[1] += d.y * d.y, second[2] += d.z * d.z;
-    second[3] += d.x * d.y, second[4] += d.x * d.z, second[5] += d.y * d.z;
-    ++n;
+// Other's sums moved to this ref: d' = d + s with s = other.ref - ref, so
+// sum' = sum + n s and <d'_a d'_b> sums gain s_a sum_b + s_b sum_a + n s_a s_b.
+void ShapeSums::merge(const Box& box, const ShapeSums& other) {
+  if (other.n == 0) return;
+  if (n == 0) {
+    *this = other;
+    return;
   }
+  const Vec3 s = separation(box, other.ref, ref), o = other.sum;
+  const double k = other.n;
+  const std::array<double, 6> shift{2.0 * s.x * o.x + k * s.x * s.x, 2.0 * s.y * o.y + k * s.y * s.y,
+                                    2.0 * s.z * o.z + k * s.z * s.z, s.x * o.y + s.y * o.x + k * s.x * s.y,
+                                    s.x * o.z + s.z * o.x + k * s.x * s.z, s.y * o.z + s.z * o.y + k * s.y * s.z};
+  for (int a = 0; a < 6; ++a) second[a] += other.second[a] + shift[a];
+  sum += o + k * s;
+  n += other.n;
+}
 
-  Shape shape(const Box& box) const {
-    Shape sh;
-    sh.elements = n;
-    if (n == 0) return sh;
-    const double w = n;
-    const Vec3 mean = (1.0 / w) * sum;
-    sh.centroid = box.wrap(ref + mean);
-    if (n < 2) return sh;
-    const auto& m = second;
-    Eigen::Matrix3d C;
-    C << m[0] / w - mean.x * mean.x, m[3] / w - mean.x * mean.y, m[4] / w - mean.x * mean.z,
-        m[3] / w - mean.x * mean.y, m[1] / w - mean.y * mean.y, m[5] / w - mean.y * mean.z,
-        m[4] / w - mean.x * mean.z, m[5] / w - mean.y * mean.z, m[2] / w - mean.z * mean.z;
-    const int dim = box.dim;
-    const Eigen::Index k = dim;  // 2D: the x-y block only
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C.topLeftCorner(k, k));
-    const Eigen::VectorXd l = eig.eigenvalues();  // ascending
-    const Eigen::VectorXd v = eig.eigenvectors().col(k - 1);
-    sh.major = {v(0), v(1), dim == 3 ? v(2) : 0.0};
-    const double l_min = std::max(l(0), 1e-300), l_max = std::max(l(k - 1), l_min);
-    sh.elongation = std::sqrt(l_max / l_min);
-    return sh;
-  }
-};
-
-}  // namespace
+Shape ShapeSums::shape(const Box& box) const {
+  Shape sh;
+  sh.elements = n;
+  if (n == 0) return sh;
+  const double w = n;
+  const Vec3 mean = (1.0 / w) * sum;
+  sh.centroid = box.wrap(ref + mean);
+  if (n < 2) return sh;
+  const auto& m = second;
+  Eigen::Matrix3d C;
+  C << m[0] / w - mean.x * mean.x, m[3] / w - mean.x * mean.y, m[4] / w - mean.x * mean.z,
+      m[3] / w - mean.x * mean.y, m[1] / w - mean.y * mean.y, m[5] / w - mean.y * mean.z,
+      m[4] / w - mean.x * mean.z, m[5] / w - mean.y * mean.z, m[2] / w - mean.z * mean.z;
+  const int dim = box.dim;
+  const Eigen::Index k = dim;  // 2D: the x-y block only
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C.topLeftCorner(k, k));
+  const Eigen::VectorXd l = eig.eigenvalues();  // ascending
+  const Eigen::VectorXd v = eig.eigenvectors().col(k - 1);
+  sh.major = {v(0), v(1), dim == 3 ? v(2) : 0.0};
+  const double l_min = std::max(l(0), 1e-300), l_max = std::max(l(k - 1), l_min);
+  sh.elongation = std::sqrt(l_max / l_min);
+  return sh;
+}
 
 std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box) {
   // Serial accumulation in slot order: the same sums for any thread count.
@@ -266,6 +274,17 @@ Vec3 orient_like(Vec3 axis, const Vec3& previous) {
   const double first = axis.x != 0.0 ? axis.x : axis.y != 0.0 ? axis.y : axis.z;
   if (norm2(previous) > 0.0 ? dot(axis, previous) < 0.0 : first < 0.0) axis = -axis;
   return axis;
+}
+
+Vec3 diffuse_polarity(Vec3 p, const std::array<double, 4>& xi, double amp, int dim) {
+  if (dim == 2) {
+    const double a = amp * xi[0], ca = std::cos(a), sa = std::sin(a);
+    return {ca * p.x - sa * p.y, sa * p.x + ca * p.y, 0.0};
+  }
+  Vec3 kick{amp * xi[0], amp * xi[1], amp * xi[2]};
+  kick -= dot(kick, p) * p;
+  p += kick;
+  return (1.0 / norm(p)) * p;
 }
 
 void set_polar_distances(ElementStore& s, const CellTable& cells, const std::vector<Shape>& shapes, const Box& box) {

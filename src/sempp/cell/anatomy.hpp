@@ -2,6 +2,7 @@
 // Cell anatomy from element positions (Milde et al. 2014, Sec. 2.2.2, 2.2.4, 4.2): membrane
 // detection, neighbour densities, shape fit and polarity. Pure functions over the element store
 // and the engine's neighbour lists; each costs one pass over the lists (or over the elements).
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -85,6 +86,19 @@ struct Shape {
   double elongation = 0;  // >= 1; 0 for < 2 elements
 };
 
+// The sums a shape is fitted from: a cell's SCE positions about its first (`ref`, images
+// unwrapped about it), their sum and second moments. Partial sums of one cell (held by several MPI
+// ranks) merge into the sums of all its elements, up to round-off.
+struct ShapeSums {
+  Vec3 ref{}, sum{};
+  std::array<double, 6> second{};  // xx yy zz xy xz yz about ref (m^2)
+  std::uint32_t n = 0;
+
+  void add(const Box& box, const Vec3& y);
+  void merge(const Box& box, const ShapeSums& other);
+  Shape shape(const Box& box) const;
+};
+
 // One shape per cell id (SCEs only; periodic images unwrapped about each cell's first element).
 std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Box& box);
 
@@ -95,6 +109,10 @@ Shape fit_shape(const std::vector<Vec3>& positions, const Box& box);
 // shape does not flip between evaluations (Fig. 4: p and p-hat); with no previous direction, the
 // first non-zero component is made positive.
 Vec3 orient_like(Vec3 axis, const Vec3& previous);
+
+// Rotational diffusion of a unit polarity p: angle increments amp xi (amp = sqrt(2 D_r dt), xi
+// standard normals) about z in 2D, or a kick perpendicular to p in 3D, renormalised.
+Vec3 diffuse_polarity(Vec3 p, const std::array<double, 4>& xi, double amp, int dim);
 
 // Polar distance of every live SCE (Eq. 10): p = (y - c_i) . p_i with the cell's centroid and
 // polarity (cells.polarity); 0 for cells without polarity.

@@ -19,6 +19,18 @@ PolarThresholds polar_thresholds(const std::vector<double>& p, double pi_p, doub
   return t;
 }
 
+std::optional<PolarPick> polar_pick(const std::vector<double>& p, double pi_p, double pi_dp, double u_front,
+                                    double u_rear) {
+  const PolarThresholds th = polar_thresholds(p, pi_p, pi_dp);
+  std::vector<std::size_t> front, rear;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p[k] >= th.front) front.push_back(k);
+    if (p[k] <= th.rear) rear.push_back(k);
+  }
+  if (front.empty() || rear.empty()) return std::nullopt;
+  return PolarPick{front[pick(front.size(), u_front)], rear[pick(rear.size(), u_rear)]};
+}
+
 std::size_t pick(std::size_t n, double u) {
   return std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)));
 }

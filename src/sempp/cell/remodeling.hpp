@@ -3,6 +3,7 @@
 // depolymerize. Pure selection rules; the processes (sim/processes/remodeling.cpp) apply them.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "sempp/core/ids.hpp"
@@ -15,6 +16,15 @@ struct PolarThresholds {
   double mu = 0, sigma = 0, front = 0, rear = 0;
 };
 PolarThresholds polar_thresholds(const std::vector<double>& p, double pi_p, double pi_dp);
+
+// One migration event (Eq. 17) among candidates with polar distances p: the front set
+// (p >= Pi_p) and the rear set (p <= Pi_dp), and one of each picked with the uniform deviates
+// u_front, u_rear in (0, 1]; indices into p, nullopt when a set is empty.
+struct PolarPick {
+  std::size_t front, rear;
+};
+std::optional<PolarPick> polar_pick(const std::vector<double>& p, double pi_p, double pi_dp, double u_front,
+                                    double u_rear);
 
 // One of n candidates, uniformly, from a uniform deviate u in (0, 1].
 std::size_t pick(std::size_t n, double u);

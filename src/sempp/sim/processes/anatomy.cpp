@@ -44,6 +44,37 @@ cell::MembraneParams membrane_params(const ProcessConfig& c, const Scenario& sc,
   return p;
 }
 
+PolaritySettings polarity_settings(const ProcessConfig& c, int dimension) {
+  PolaritySettings s;
+  s.interval = config_number(c, "interval", 0.0);
+  s.imposed = std::get<std::string>(c.at("mode")) == "imposed";
+  const auto& d = std::get<std::vector<double>>(c.at("direction"));
+  for (std::size_t a = 0; a < d.size() && a < 3; ++a) s.direction[static_cast<int>(a)] = d[a];
+  if (dimension == 2) s.direction.z = 0.0;
+  require(norm(s.direction) > 0.0, "processes.polarity.direction", "a non-zero vector", 0.0);
+  s.direction *= 1.0 / norm(s.direction);
+  s.rotational_diffusion = config_number(c, "rotational_diffusion", 0.0);
+  const auto it = c.find("in_plane");
+  s.in_plane = it != c.end() && std::get<bool>(it->second);
+  if (s.in_plane) {
+    s.direction.z = 0.0;
+    require(norm(s.direction) > 0.0, "processes.polarity.direction", "not along z when in_plane = true", 0.0);
+    s.direction *= 1.0 / norm(s.direction);
+  }
+  return s;
+}
+
+Vec3 next_polarity(const PolaritySettings& s, Vec3 previous, const cell::Shape& shape, const rng::Key& noise,
+                   double dt, int dimension) {
+  if (s.imposed) {
+    if (norm2(previous) == 0.0) previous = s.direction;
+    if (s.rotational_diffusion <= 0.0) return previous;
+    return cell::diffuse_polarity(previous, rng::normals(noise), std::sqrt(2.0 * s.rotational_diffusion * dt),
+                                  s.in_plane ? 2 : dimension);
+  }
+  return shape.elements >= 2 ? cell::orient_like(shape.major, previous) : previous;
+}
+
 namespace {
 
 class Membrane final : public Process {
@@ -103,39 +134,21 @@ class Density final : public Process {
 
 class Polarity final : public Process {
  public:
-  Polarity(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval", 0.0)) {
-    imposed_ = std::get<std::string>(c.at("mode")) == "imposed";
-    const auto& d = std::get<std::vector<double>>(c.at("direction"));
-    for (std::size_t a = 0; a < d.size() && a < 3; ++a) direction_[static_cast<int>(a)] = d[a];
-    if (sim.scenario().system.dimension == 2) direction_.z = 0.0;
-    require(norm(direction_) > 0.0, "processes.polarity.direction", "a non-zero vector", 0.0);
-    direction_ *= 1.0 / norm(direction_);
-    rotational_diffusion_ = config_number(c, "rotational_diffusion", 0.0);
-    const auto it = c.find("in_plane");
-    in_plane_ = it != c.end() && std::get<bool>(it->second);
-    if (in_plane_) {
-      direction_.z = 0.0;
-      require(norm(direction_) > 0.0, "processes.polarity.direction", "not along z when in_plane = true", 0.0);
-      direction_ *= 1.0 / norm(direction_);
-    }
-  }
+  Polarity(const ProcessConfig& c, Simulation& sim) : s_(polarity_settings(c, sim.scenario().system.dimension)) {}
 
   void step(Simulation& sim) override {
-    if (!sim.due_now(interval_)) return;
+    if (!sim.due_now(s_.interval)) return;
     Engine& e = sim.engine();
     const Box& box = e.config().box;
     const auto shapes = cell::fit_shapes(e.elements, e.cells.size(), box);
-    const double dt_eval = interval_ > 0.0 ? interval_ : e.dt();
+    const double dt_eval = s_.interval > 0.0 ? s_.interval : e.dt();
     for (CellId c = 0; c < e.cells.size(); ++c) {
       Cell& cell = e.cells[c];
       if (!cell.alive || shapes[c].elements == 0) continue;
       cell.elongation = shapes[c].elongation;
-      if (imposed_) {
-        if (norm2(cell.polarity) == 0.0) cell.polarity = direction_;
-        if (rotational_diffusion_ > 0.0) cell.polarity = rotate(cell.polarity, sim, c, dt_eval, in_plane_ ? 2 : box.dim);
-      } else if (shapes[c].elements >= 2) {
-        cell.polarity = cell::orient_like(shapes[c].major, cell.polarity);
-      }
+      cell.polarity = next_polarity(s_, cell.polarity, shapes[c],
+                                    {sim.scenario().system.seed, rng::Stream::Polarity, e.step_index(), c}, dt_eval,
+                                    box.dim);
     }
     cell::set_polar_distances(e.elements, e.cells, shapes, box);
   }
@@ -153,26 +166,7 @@ class Polarity final : public Process {
   }
 
  private:
-  // Rotational diffusion of a unit vector: angle increments sqrt(2 D_r dt) N(0, 1) per axis
-  // perpendicular to p (one angle in 2D), keyed by (seed, step, cell id).
-  Vec3 rotate(Vec3 p, const Simulation& sim, CellId c, double dt, int dim) const {
-    const auto xi = rng::normals({sim.scenario().system.seed, rng::Stream::Polarity, sim.engine().step_index(), c});
-    const double amp = std::sqrt(2.0 * rotational_diffusion_ * dt);
-    if (dim == 2) {
-      const double a = amp * xi[0], ca = std::cos(a), sa = std::sin(a);
-      return {ca * p.x - sa * p.y, sa * p.x + ca * p.y, 0.0};
-    }
-    Vec3 kick{amp * xi[0], amp * xi[1], amp * xi[2]};
-    kick -= dot(kick, p) * p;
-    p += kick;
-    return (1.0 / norm(p)) * p;
-  }
-
-  double interval_;
-  bool imposed_ = false;
-  Vec3 direction_{1, 0, 0};
-  double rotational_diffusion_ = 0.0;
-  bool in_plane_ = false;  // 3D: keep the polarity in the x-y plane (a cell on a substrate at z = const)
+  PolaritySettings s_;
 };
 
 // ---------------------------------------------------------------- nucleus

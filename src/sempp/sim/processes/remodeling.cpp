@@ -51,18 +51,26 @@ void coupled_event(Engine& e, Slot front, Slot rear, double ramp) {
   e.insert_copy(front, ramp);
 }
 
+}  // namespace
+
+MigrationSettings migration_settings(const ProcessConfig& c, const Scenario& sc) {
+  MigrationSettings s;
+  s.ramp = config_number(c, "ramp", 1.0);
+  s.interval = config_has(c, "interval") ? config_number(c, "interval", 1.0) : s.ramp;
+  s.pi_p = config_number(c, "pi_p", 1.0), s.pi_dp = config_number(c, "pi_dp", 1.0);
+  s.types = acting_types(c, sc, "migration");
+  require(s.interval > 0.0, "processes.migration.interval", "> 0 s", s.interval);
+  return s;
+}
+
+namespace {
+
 // ---------------------------------------------------------------- migration
 
 class Migration final : public Process {
  public:
-  Migration(const ProcessConfig& c, Simulation& sim)
-      : ramp_(config_number(c, "ramp", 1.0)),
-        interval_(config_has(c, "interval") ? config_number(c, "interval", 1.0) : ramp_),
-        pi_p_(config_number(c, "pi_p", 1.0)),
-        pi_dp_(config_number(c, "pi_dp", 1.0)),
-        types_(acting_types(c, sim.scenario(), "migration")) {
+  Migration(const ProcessConfig& c, Simulation& sim) : s_(migration_settings(c, sim.scenario())) {
     require_companion(sim.scenario(), "migration", "polarity");
-    require(interval_ > 0.0, "processes.migration.interval", "> 0 s", interval_);
   }
 
   void begin_stage(Simulation& sim) override {
@@ -71,7 +79,7 @@ class Migration final : public Process {
     clock_.begin(e.time());
     const auto shapes = cell::fit_shapes(e.elements, e.cells.size(), e.config().box);
     for (CellId c = 0; c < e.cells.size(); ++c)
-      if (e.cells[c].alive && types_[e.cells[c].type] && shapes[c].elements > 0)
+      if (e.cells[c].alive && s_.types[e.cells[c].type] && shapes[c].elements > 0)
         cells_[c] = Track{0, shapes[c].centroid, shapes[c].centroid, 0.0, Vec3{}};
   }
 
@@ -80,7 +88,7 @@ class Migration final : public Process {
     const double t = e.time();
     std::vector<CellId> due;
     for (auto& [c, tr] : cells_)
-      if (e.cells[c].alive && clock_.due(t, tr.events, interval_)) due.push_back(c);
+      if (e.cells[c].alive && clock_.due(t, tr.events, s_.interval)) due.push_back(c);
     if (due.empty()) return;
     const Box& box = e.config().box;
     const auto shapes = cell::fit_shapes(e.elements, e.cells.size(), box);
@@ -97,18 +105,13 @@ class Migration final : public Process {
       // Eq. 10 and 17: polar distances, thresholds, one pick at each end.
       std::vector<double> p;
       for (Slot i : slots) p.push_back(dot(box.minimum_image(e.elements.position[i] - centroid), pol));
-      const cell::PolarThresholds th = cell::polar_thresholds(p, pi_p_, pi_dp_);
-      std::vector<Slot> front, rear;
-      for (std::size_t k = 0; k < slots.size(); ++k) {
-        if (p[k] >= th.front) front.push_back(slots[k]);
-        if (p[k] <= th.rear) rear.push_back(slots[k]);
-      }
-      if (front.empty() || rear.empty()) continue;
       const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Remodeling, e.step_index(), c});
-      const Slot f = front[cell::pick(front.size(), u[0])], r = rear[cell::pick(rear.size(), u[1])];
+      const auto picked = cell::polar_pick(p, s_.pi_p, s_.pi_dp, u[0], u[1]);
+      if (!picked) continue;
+      const Slot f = slots[picked->front], r = slots[picked->rear];
       const Vec3 shift = box.minimum_image(e.elements.position[f] - e.elements.position[r]);
       tr.predicted += (1.0 / static_cast<double>(e.cells[c].elements)) * shift;
-      coupled_event(e, f, r, ramp_);
+      coupled_event(e, f, r, s_.ramp);
     }
   }
 
@@ -172,8 +175,7 @@ class Migration final : public Process {
       if (row.cell == c) return row.centroid;
     return {};
   }
-  double ramp_, interval_, pi_p_, pi_dp_;
-  std::vector<bool> types_;
+  MigrationSettings s_;
   EventClock clock_;
   std::map<CellId, Track> cells_;
 };
