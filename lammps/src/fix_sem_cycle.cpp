@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <limits>
 #include <set>
@@ -13,6 +12,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "cell_homes.hpp"
 #include "exchange.hpp"
 #include "memory.h"
 #include "modify.h"
@@ -33,14 +33,6 @@ namespace {
 
 constexpr double kDriveInterval = 0.05;  // s, as the native process refreshes the nuclei's drive
 constexpr int kPolymerizing = 1, kDepolymerizing = 2;
-
-// An atom of a cell with an event, sent to the cell's home.
-struct CellAtom {
-  int cell, type, mask, state;
-  std::int64_t tag;
-  double x[3];  // unwrapped (m)
-  double radius;
-};
 
 // Decisions of the homes, applied by every rank to its own atoms.
 struct Insertion {  // a copy of an atom at its position, phi 0 -> 1 over `ramp`
@@ -266,18 +258,7 @@ void FixSemCycle::process_events(double t) {
     if (t >= next_copy(tr) - 1e-9 || t >= tr.start + tr.duration - 1e-9) due_here.push_back(c);
   std::vector<int> due = gather_to_all(world, due_here);
   std::sort(due.begin(), due.end());
-  std::vector<std::vector<CellAtom>> outbox(nprocs_);
-  for (int i = 0; i < atom->nlocal; ++i) {
-    const int c = static_cast<int>(atom->molecule[i]) - 1;
-    if (!std::binary_search(due.begin(), due.end(), c)) continue;
-    CellAtom a{c, atom->type[i], atom->mask[i], state_[i], atom->tag[i], {}, radius_[i]};
-    domain->unmap(atom->x[i], atom->image[i], a.x);
-    outbox[home(c)].push_back(a);
-  }
-  std::map<int, std::vector<CellAtom>> members;  // by cell, in id order
-  for (const auto& r : send_to_ranks(world, outbox)) members[r.value.cell].push_back(r.value);
-  for (auto& [c, list] : members)
-    std::sort(list.begin(), list.end(), [](const CellAtom& a, const CellAtom& b) { return a.tag < b.tag; });
+  std::map<int, std::vector<CellAtom>> members = gather_at_homes(lmp, due);  // by cell, in id order
 
   // 2. The homes decide.
   std::vector<Insertion> insertions;
@@ -407,46 +388,19 @@ void FixSemCycle::process_events(double t) {
     if (released.count(atom->tag[i])) drive_[i][0] = drive_[i][1] = drive_[i][2] = 0.0;
   }
 
-  // Insertions: ids max + 1, ... in order; each rank keeps those in its subdomain (data_atoms).
+  // Insertions: ids max + 1, ... in cell order; each rank keeps those in its subdomain.
   if (!all_insertions.empty()) {
-    std::string lines;
-    char line[256];
-    std::map<std::int64_t, const Insertion*> inserted;
-    for (const Insertion& in : all_insertions) {
-      const std::int64_t tag = ++max_tag_;
-      inserted[tag] = &in;
-      std::snprintf(line, sizeof line, "%lld %d %d %.17g %.17g %.17g\n", static_cast<long long>(tag), in.cell + 1,
-                    in.type, in.x[0], in.x[1], in.x[2]);
-      lines += line;
-      if (in.radius > 0.0 && home(in.cell) == me_) timers_.at(in.cell).second_nucleus = tag;
-    }
-    // As fix deposit: the ghosts are dropped first (new atoms take their places; exchange and
-    // borders follow this pre_exchange and rebuild them).
-    if (atom->map_style != Atom::MAP_NONE) atom->map_clear();
-    atom->nghost = 0;
-    const int before = atom->nlocal;
-    atom->data_atoms(static_cast<int>(all_insertions.size()), lines.data(), 0, 0, 0, 0, nullptr);
-    int made = atom->nlocal - before, made_all = 0;
-    MPI_Allreduce(&made, &made_all, 1, MPI_INT, MPI_SUM, world);
-    if (made_all != static_cast<int>(all_insertions.size()))
-      fail(std::to_string(all_insertions.size() - made_all) + " of " + std::to_string(all_insertions.size()) +
-           " new atoms fell outside the box at step " + std::to_string(update->ntimestep) +
-           ": give the colony room (a larger box, or periodic boundaries)");
+    std::vector<NewAtom> atoms;
+    for (const Insertion& in : all_insertions)
+      atoms.push_back({in.cell, in.type, in.mask, {in.x[0], in.x[1], in.x[2]}, in.radius, in.ramp});
+    const int first = insert_atoms(lmp, atoms, t, max_tag_, "fix sem/cycle");
+    const std::int64_t first_tag = max_tag_ - static_cast<std::int64_t>(atoms.size()) + 1;
+    for (std::size_t k = 0; k < atoms.size(); ++k)
+      if (atoms[k].radius > 0.0 && home(atoms[k].cell) == me_)
+        timers_.at(atoms[k].cell).second_nucleus = first_tag + static_cast<std::int64_t>(k);
     bind_columns();  // the columns may have grown
-    for (int i = before; i < atom->nlocal; ++i) {
-      const Insertion& in = *inserted.at(atom->tag[i]);
-      atom->mask[i] = in.mask;
-      radius_[i] = in.radius;
-      phi_[i] = 0.0;
-      state_[i] = kPolymerizing, from_[i] = 0.0, to_[i] = 1.0, ramp_start_[i] = t, ramp_duration_[i] = in.ramp;
-      drive_[i][0] = drive_[i][1] = drive_[i][2] = 0.0;
-    }
-    atom->natoms += static_cast<bigint>(all_insertions.size());
-    inserted_ += static_cast<double>(all_insertions.size());
-    if (atom->map_style != Atom::MAP_NONE) {
-      atom->map_init();
-      atom->map_set();
-    }
+    for (int i = first; i < atom->nlocal; ++i) drive_[i][0] = drive_[i][1] = drive_[i][2] = 0.0;
+    inserted_ += static_cast<double>(atoms.size());
   }
 
   // Ramps (after the insertions: a copy made this step in a cell entering mitosis swells too, as natively).

@@ -68,7 +68,7 @@ class FixSemCycle : public LAMMPS_NS::Fix {
   [[noreturn]] void fail(const std::string& message);
   void bind_columns();
   double now() const;
-  int home(int cell) const { return cell % nprocs_; }
+  int home(int cell) const { return cell % nprocs_; }  // home_of (cell_homes.hpp)
   int body(int cell) const;
   void start_cycle();
   void process_events(double t);

@@ -81,7 +81,11 @@ void FixSemRamp::end_of_step() {
   int removed = 0;
   MPI_Allreduce(&removed_here_, &removed, 1, MPI_INT, MPI_SUM, world);
   if (removed == 0) return;
-  input->one(std::string("delete_atoms group ") + kRemovedGroup + " compress no");  // ids are noise keys: kept
+  // ids are noise keys: kept. Quietly: delete_atoms would report every removal.
+  FILE *screen = lmp->screen, *logfile = lmp->logfile;
+  lmp->screen = lmp->logfile = nullptr;
+  input->one(std::string("delete_atoms group ") + kRemovedGroup + " compress no");
+  lmp->screen = screen, lmp->logfile = logfile;
   next_reneighbor = update->ntimestep + 1;
 }
 

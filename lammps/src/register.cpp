@@ -4,6 +4,7 @@
 #include "fix_sem_cycle.h"
 #include "fix_sem_juxtacrine.h"
 #include "fix_sem_membrane.h"
+#include "fix_sem_migration.h"
 #include "fix_sem_plate.h"
 #include "fix_sem_ramp.h"
 #include "fix_sem_walls.h"
@@ -23,6 +24,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/membrane"] = &FixSemMembrane::create;
   (*lmp->modify->fix_map)["sem/juxtacrine"] = &FixSemJuxtacrine::create;
   (*lmp->modify->fix_map)["sem/walls"] = &FixSemWalls::create;
+  (*lmp->modify->fix_map)["sem/migration"] = &FixSemMigration::create;
 }
 
 }  // namespace sempp::lammps

@@ -1,16 +1,20 @@
 #!/usr/bin/env python3
 """The examples of lammps/examples/ run as their headers say, on 2 MPI ranks: each folder's
 scenario becomes a data file (`sempp lammps-data`, after a native preparation where the example
-has one), `sempp-lammps` runs its input script to the end (the colony and the juxtacrine tissue
-shortened with -var steps),
+has one), `sempp-lammps` runs its input script to the end (the colony, the juxtacrine tissue and
+the migrating cell shortened with -var steps),
 and a dump written at the end converts back (`sempp from-lammps`) with every atom. The signaling
-fixes set up wrongly stop with messages that say what to change.
+fixes set up wrongly stop with messages that say what to change. The migrating cell's speed under
+LAMMPS matches the native engine's over 6 seeds.
 
 usage: test_examples.py SEMPP SEMPP_LAMMPS SOURCE_DIR
 """
+import csv
+import math
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -92,6 +96,55 @@ class Examples(unittest.TestCase):
         self.assertEqual(rows[2000][0], 200.0)   # signaling minutes: one RK4 step of 0.1 min per step
         self.assertLess(rows[0][1], 1e-6)        # uniform at the start
         self.assertGreater(rows[2000][1], 100.0)  # a pattern after 200 min
+
+    def test_migration(self):
+        # 100 s of the example's migration after its 5 s native relaxation: 199 events, every one in
+        # flight with its copy and its removal, the centroid where the events put it.
+        atoms, loops, log = self.run_example(
+            "migration", "migration.toml", "in.migration",
+            ["--state", "prep/checkpoint/state.ckpt", "-o", "migration.data"],
+            prepare=["run", "migration.toml", "--out", "prep", "--threads", "1"], extra=["-var", "steps", "100000"])
+        self.assertEqual(loops, [("100000", str(atoms + 2))])  # the events of the last T_p = 1 s in flight
+        rows = re.findall(r"^\s*100000\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", log, re.M)
+        self.assertTrue(rows, log[-2000:])
+        _, events, net, path, predicted = map(float, rows[-1])
+        self.assertEqual(events, 199)
+        self.assertGreater(net, 15e-6)  # natively 26-31 um in 100 s (migration_2d, seeds 1-4)
+        self.assertLess(abs(net - predicted), 0.05 * predicted)
+        self.assertGreater(net / path, 0.8)  # directed
+
+    def test_migration_speed_matches_native(self):
+        # The same cell migrating 100 s natively (scenarios/migration_2d.toml) and under LAMMPS (the
+        # example, 1 rank), 6 seeds each: the mean net displacements agree within 3 standard errors.
+        work = tempfile.mkdtemp(prefix="sempp-lammps-migration-speed-")
+        self.addCleanup(shutil.rmtree, work, True)
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+        native, lammps = [], []
+        for seed in range(1, 7):
+            out = os.path.join(work, f"native{seed}")
+            subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_2d.toml"), "--out", out,
+                            "--threads", "1", "--set", f"system.seed={seed}", "--set", "stages.migrate.duration=100",
+                            "--set", "output.frames=false"], capture_output=True, check=True, env=env)
+            with open(os.path.join(out, "cells.csv")) as fh:
+                native.append(float(list(csv.DictReader(fh))[-1]["net_displacement"]))
+            run = os.path.join(work, f"lammps{seed}")
+            shutil.copytree(os.path.join(SOURCE, "lammps", "examples", "migration"), run)
+            subprocess.run([SEMPP, "run", "migration.toml", "--out", "prep", "--threads", "1", "--set",
+                            f"system.seed={seed}"], cwd=run, capture_output=True, check=True, env=env)
+            subprocess.run([SEMPP, "lammps-data", "prep/scenario.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
+                            "migration.data"], cwd=run, capture_output=True, check=True)
+            with open(os.path.join(run, "in.migration")) as fh:
+                script = fh.read().replace("migration.toml", "prep/scenario.toml")
+            with open(os.path.join(run, "in.seed"), "w") as fh:
+                fh.write(script)
+            p = subprocess.run([SEMPP_LAMMPS, "-in", "in.seed", "-var", "steps", "100000", "-log", "none"], cwd=run,
+                               text=True, capture_output=True, env=env)
+            self.assertEqual(p.returncode, 0, p.stdout[-2000:] + p.stderr[-2000:])
+            lammps.append(float(re.findall(r"^\s*100000\s+\d+\s+\S+\s+(\S+)", p.stdout, re.M)[-1]))
+        error = math.sqrt(statistics.variance(native) / len(native) + statistics.variance(lammps) / len(lammps))
+        print(f"\nnet displacement in 100 s (um): native {[round(x * 1e6, 1) for x in native]}, "
+              f"LAMMPS {[round(x * 1e6, 1) for x in lammps]}, standard error of the difference {error * 1e6:.2f}")
+        self.assertLess(abs(statistics.mean(native) - statistics.mean(lammps)), 3.0 * error)
 
     def test_signaling_errors(self):
         # The juxtacrine example's tissue with the signaling fixes set up wrongly: each run stops at

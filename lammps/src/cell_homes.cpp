@@ -1,0 +1,101 @@
+#include "cell_homes.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "exchange.hpp"
+#include "property_columns.hpp"
+#include "update.h"
+
+namespace sempp::lammps {
+
+using namespace LAMMPS_NS;
+
+namespace {
+constexpr int kPolymerizing = 1;
+}
+
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vector<int>& cells) {
+  Atom* atom = lmp->atom;
+  int ranks = 1;
+  MPI_Comm_size(lmp->world, &ranks);
+  const double* radius = real_column(atom, "radius");
+  const int* state = integer_column(atom, "phistate");
+  std::vector<std::vector<CellAtom>> outbox(ranks);
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const int c = static_cast<int>(atom->molecule[i]) - 1;
+    if (!std::binary_search(cells.begin(), cells.end(), c)) continue;
+    CellAtom a{c, atom->type[i], atom->mask[i], state ? state[i] : 0, atom->tag[i], {}, radius ? radius[i] : 0.0};
+    lmp->domain->unmap(atom->x[i], atom->image[i], a.x);
+    outbox[home_of(c, ranks)].push_back(a);
+  }
+  std::map<int, std::vector<CellAtom>> members;
+  for (const auto& r : send_to_ranks(lmp->world, outbox)) members[r.value.cell].push_back(r.value);
+  for (auto& [c, list] : members)
+    std::sort(list.begin(), list.end(), [](const CellAtom& a, const CellAtom& b) { return a.tag < b.tag; });
+  return members;
+}
+
+int insert_atoms(LAMMPS* lmp, const std::vector<NewAtom>& atoms, double t, std::int64_t& max_tag,
+                 const std::string& who) {
+  Atom* atom = lmp->atom;
+  if (atoms.empty()) return atom->nlocal;
+  std::int64_t mine = 0, present = 0;
+  for (int i = 0; i < atom->nlocal; ++i) mine = std::max<std::int64_t>(mine, atom->tag[i]);
+  MPI_Allreduce(&mine, &present, 1, MPI_INT64_T, MPI_MAX, lmp->world);
+  max_tag = std::max(max_tag, present);
+  std::string lines;
+  char line[256];
+  for (const NewAtom& a : atoms) {
+    std::snprintf(line, sizeof line, "%lld %d %d %.17g %.17g %.17g\n", static_cast<long long>(++max_tag), a.cell + 1,
+                  a.type, a.x[0], a.x[1], a.x[2]);
+    lines += line;
+  }
+  const std::int64_t first_tag = max_tag - static_cast<std::int64_t>(atoms.size()) + 1;
+  // A shrink-wrapped box is the one of the last reneighbor, and a parent may have moved past it
+  // since: refit it to the atoms now, so that a copy on its parent lands inside.
+  if (lmp->domain->nonperiodic == 2) lmp->domain->reset_box();
+  // As fix deposit: the ghosts are dropped first (new atoms take their places; exchange and
+  // borders follow the pre_exchange this runs in and rebuild them).
+  if (atom->map_style != Atom::MAP_NONE) atom->map_clear();
+  atom->nghost = 0;
+  const int before = atom->nlocal;
+  atom->data_atoms(static_cast<int>(atoms.size()), lines.data(), 0, 0, 0, 0, nullptr);
+  int made = atom->nlocal - before, made_all = 0;
+  MPI_Allreduce(&made, &made_all, 1, MPI_INT, MPI_SUM, lmp->world);
+  if (made_all != static_cast<int>(atoms.size()))
+    lmp->error->all(FLERR, who + ": " + std::to_string(atoms.size() - made_all) + " of " +
+                               std::to_string(atoms.size()) + " new atoms fell outside the box at step " +
+                               std::to_string(lmp->update->ntimestep) +
+                               ": give the cells room (a larger box, or periodic boundaries)");
+  double* phi = real_column(atom, "phi");  // looked up after data_atoms: the columns may have grown
+  double* radius = real_column(atom, "radius");
+  double* from = real_column(atom, "ramp_from");
+  double* to = real_column(atom, "ramp_to");
+  double* start = real_column(atom, "ramp_start");
+  double* duration = real_column(atom, "ramp_duration");
+  int* state = integer_column(atom, "phistate");
+  if (!(phi && radius && from && to && start && duration && state))
+    lmp->error->all(FLERR, who + ": needs the per-atom values of fix property/atom d_phi i_phistate d_radius "
+                                 "d_ramp_from d_ramp_to d_ramp_start d_ramp_duration (see lammps/README.md)");
+  for (int i = before; i < atom->nlocal; ++i) {
+    const NewAtom& a = atoms[static_cast<std::size_t>(atom->tag[i] - first_tag)];
+    atom->mask[i] = a.mask;
+    radius[i] = a.radius;
+    phi[i] = 0.0;
+    state[i] = kPolymerizing, from[i] = 0.0, to[i] = 1.0, start[i] = t, duration[i] = a.ramp;
+  }
+  atom->natoms += static_cast<bigint>(atoms.size());
+  if (atom->map_style != Atom::MAP_NONE) {
+    atom->map_init();
+    atom->map_set();
+  }
+  return before;
+}
+
+}  // namespace sempp::lammps

@@ -1,0 +1,247 @@
+#include "fix_sem_migration.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "atom.h"
+#include "cell_homes.hpp"
+#include "domain.h"
+#include "error.h"
+#include "exchange.hpp"
+#include "modify.h"
+#include "property_columns.hpp"
+#include "sempp/cell/remodeling.hpp"
+#include "sempp/io/scenario_file.hpp"
+#include "update.h"
+
+namespace sempp::lammps {
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+constexpr int kSteady = 0, kDepolymerizing = 2;
+
+// A rank's partial shape sums of one cell, sent to its home.
+struct CellSums {
+  int cell;
+  cell::ShapeSums sums;
+};
+// The homes' decisions: atom `tag` is removed (phi 1 -> 0 over `ramp`).
+struct Removal {
+  std::int64_t tag;
+  double ramp;
+};
+
+Vec3 vec(const double* x) { return {x[0], x[1], x[2]}; }
+
+// Geometry on unwrapped coordinates: no minimum images.
+Box open_box(int dim) {
+  Box b;
+  b.dim = dim;
+  return b;
+}
+
+}  // namespace
+
+FixSemMigration::FixSemMigration(LAMMPS* host, int narg, char** arg) : Fix(host, narg, arg) {
+  if (narg != 4) fail("expected fix ID all sem/migration FILE");
+  if (igroup != 0) fail("use the group all (cells are molecules of any group)");
+  try {  // LAMMPS has no exceptions: every sempp error becomes a LAMMPS error here
+    const Scenario sc = io::load_scenario(arg[3]).scenario;
+    polarity_ = polarity_settings(sc.processes.at("polarity"), sc.system.dimension);
+    migration_ = migration_settings(sc.processes.at("migration"), sc);
+    seed_ = sc.system.seed;
+    dim_ = sc.system.dimension;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  MPI_Comm_size(world, &nprocs_);
+  MPI_Comm_rank(world, &me_);
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  vector_flag = 1;
+  size_vector = 5;
+  global_freq = 1;
+  extvector = 0;
+}
+
+void FixSemMigration::fail(const std::string& message) {
+  error->all(FLERR, std::string("fix sem/migration: ") + message);
+}
+
+int FixSemMigration::setmask() { return FixConst::POST_INTEGRATE | FixConst::PRE_EXCHANGE; }
+
+void FixSemMigration::init() {
+  if (domain->dimension != dim_)
+    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
+  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
+  if (atom->ntypes > static_cast<int>(migration_.types.size()))
+    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(migration_.types.size()) +
+         " cell types");
+  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
+  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
+    if (!real_column(atom, name))
+      fail(std::string("needs the per-atom value d_") + name +
+           " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
+           "see lammps/README.md)");
+  if (!integer_column(atom, "phistate")) fail("needs the per-atom value i_phistate (fix property/atom)");
+}
+
+// t of the step being taken (LAMMPS counts steps from 1, the native clock from 0).
+double FixSemMigration::now() const { return static_cast<double>(update->ntimestep - 1) * update->dt; }
+
+// The first step n after this one with t = (n - 1) dt >= t_event (less a tolerance of the interval).
+bigint FixSemMigration::step_at(double t_event) const {
+  const double dt = update->dt, tol = 1e-9 * migration_.interval;
+  bigint step = std::max<bigint>(update->ntimestep + 1, static_cast<bigint>(std::ceil((t_event - tol) / dt)) + 1);
+  while (static_cast<double>(step - 1) * dt < t_event - tol) ++step;
+  while (step - 1 > update->ntimestep && static_cast<double>(step - 2) * dt >= t_event - tol) --step;
+  return step;
+}
+
+// The first run: the homes learn their migrating cells and their centroids; the polarity is first
+// evaluated at the run's first step, the first event falls one interval later.
+void FixSemMigration::setup(int) {
+  if (!started_) {
+    started_ = true;
+    first_step_ = update->ntimestep + 1;
+    start_ = static_cast<double>(update->ntimestep) * update->dt;
+    polarity_every_ = std::max<bigint>(1, std::llround(polarity_.interval / update->dt));
+    std::int64_t tag = 0;
+    for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
+    MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
+    for (const auto& [c, shape] : home_shapes(true)) {
+      Track& tr = tracks_[c];
+      tr.origin = tr.last = shape.centroid;
+    }
+  }
+  schedule_next_event();
+}
+
+// The shapes of the migrating cells (all cells of the migrating types at the first setup) on their
+// homes, from the partial sums of the ranks holding their SCEs.
+std::map<int, cell::Shape> FixSemMigration::home_shapes(bool all_of_the_types) {
+  const Box box = open_box(dim_);
+  const double* radius = real_column(atom, "radius");
+  std::map<int, cell::ShapeSums> mine;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const int c = static_cast<int>(atom->molecule[i]) - 1;
+    if ((radius && radius[i] > 0.0) || !migration_.types[atom->type[i] - 1]) continue;
+    double x[3];
+    domain->unmap(atom->x[i], atom->image[i], x);
+    mine[c].add(box, vec(x));
+  }
+  std::vector<std::vector<CellSums>> outbox(nprocs_);
+  for (const auto& [c, sums] : mine) outbox[home_of(c, nprocs_)].push_back({c, sums});
+  std::map<int, cell::ShapeSums> merged;  // in rank order: the same sums for the same decomposition
+  for (const auto& r : send_to_ranks(world, outbox))
+    if (all_of_the_types || tracks_.count(r.value.cell)) merged[r.value.cell].merge(box, r.value.sums);
+  std::map<int, cell::Shape> out;
+  for (const auto& [c, sums] : merged) out[c] = sums.shape(box);
+  return out;
+}
+
+void FixSemMigration::post_integrate() {
+  if ((update->ntimestep - first_step_) % polarity_every_ == 0) update_polarity();
+}
+
+// One evaluation of the polarity process on every home (dt of the evaluation: its interval).
+void FixSemMigration::update_polarity() {
+  const double dt = polarity_.interval > 0.0 ? polarity_.interval : update->dt;
+  const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);
+  for (const auto& [c, shape] : home_shapes(false)) {
+    Track& tr = tracks_.at(c);
+    tr.polarity = next_polarity(polarity_, tr.polarity, shape,
+                                {seed_, rng::Stream::Polarity, step, static_cast<std::uint64_t>(c)}, dt, dim_);
+  }
+}
+
+void FixSemMigration::schedule_next_event() {
+  next_event_ = step_at(start_ + (events_done_ + 1) * migration_.interval);
+  next_reneighbor = next_event_;
+}
+
+void FixSemMigration::pre_exchange() {
+  if (update->ntimestep != next_event_) return;
+  migrate(now());
+  ++events_done_;
+  schedule_next_event();
+}
+
+// Event of every migrating cell (the native migration process's step): at the home, the centroid
+// of all its SCEs, the polar distances of the steady ones, one pick at each end.
+void FixSemMigration::migrate(double t) {
+  const Box box = open_box(dim_);
+  std::vector<int> here;
+  for (const auto& [c, tr] : tracks_) here.push_back(c);
+  std::vector<int> cells = gather_to_all(world, here);
+  std::sort(cells.begin(), cells.end());
+  const auto members = gather_at_homes(lmp, cells);
+  std::vector<NewAtom> copies;
+  std::vector<Removal> removals;
+  const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);
+  for (auto& [c, tr] : tracks_) {
+    const auto it = members.find(c);
+    if (it == members.end()) continue;  // no atoms left
+    const std::vector<CellAtom>& atoms = it->second;
+    cell::ShapeSums sums;
+    for (const CellAtom& a : atoms)
+      if (a.radius <= 0.0) sums.add(box, vec(a.x));
+    if (sums.n == 0) continue;
+    const Vec3 centroid = sums.shape(box).centroid;
+    tr.path += norm(centroid - tr.last);
+    tr.last = centroid;
+    std::vector<const CellAtom*> steady;
+    std::vector<double> p;
+    for (const CellAtom& a : atoms)
+      if (a.radius <= 0.0 && a.state == kSteady) steady.push_back(&a), p.push_back(dot(vec(a.x) - centroid, tr.polarity));
+    if (norm2(tr.polarity) == 0.0 || steady.size() < 3) continue;
+    const auto u = rng::uniforms({seed_, rng::Stream::Remodeling, step, static_cast<std::uint64_t>(c)});
+    const auto picked = cell::polar_pick(p, migration_.pi_p, migration_.pi_dp, u[0], u[1]);
+    if (!picked) continue;
+    const CellAtom &f = *steady[picked->front], &r = *steady[picked->rear];
+    tr.predicted += (1.0 / static_cast<double>(atoms.size())) * (vec(f.x) - vec(r.x));
+    copies.push_back({c, f.type, f.mask, {f.x[0], f.x[1], f.x[2]}, 0.0, migration_.ramp});
+    removals.push_back({r.tag, migration_.ramp});
+  }
+
+  // Every rank: the removals on its atoms, then the copies in cell order (ids follow from it).
+  std::map<std::int64_t, double> removing;
+  for (const Removal& r : gather_to_all(world, removals)) removing[r.tag] = r.ramp;
+  double* phi = real_column(atom, "phi");
+  double *from = real_column(atom, "ramp_from"), *to = real_column(atom, "ramp_to");
+  double *start = real_column(atom, "ramp_start"), *duration = real_column(atom, "ramp_duration");
+  int* state = integer_column(atom, "phistate");
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (const auto it = removing.find(atom->tag[i]); it != removing.end())
+      state[i] = kDepolymerizing, from[i] = phi[i], to[i] = 0.0, start[i] = t, duration[i] = it->second;
+  auto all_copies = gather_to_all(world, copies);
+  std::stable_sort(all_copies.begin(), all_copies.end(), [](const NewAtom& a, const NewAtom& b) { return a.cell < b.cell; });
+  insert_atoms(lmp, all_copies, t, max_tag_, "fix sem/migration");
+  moves_ += static_cast<double>(all_copies.size());
+}
+
+// [1] coupled events made, [2] migrating cells, [3] mean net displacement of their centroids since
+// the start (m), [4] mean path length (m: the centroid's moves between events and since the last),
+// [5] mean |predicted displacement| (m), as the native process's cell columns.
+double FixSemMigration::compute_vector(int n) {
+  if (n == 0) return moves_;
+  std::map<int, cell::Shape> now;
+  if (n == 2 || n == 3) now = home_shapes(false);
+  double mine[2] = {0.0, 0.0}, all[2] = {0.0, 0.0};
+  for (const auto& [c, tr] : tracks_) {
+    const auto it = now.find(c);
+    const Vec3 centroid = it != now.end() ? it->second.centroid : tr.last;
+    mine[0] += 1.0;
+    mine[1] += n == 2 ? norm(centroid - tr.origin) : n == 3 ? tr.path + norm(centroid - tr.last) : n == 4 ? norm(tr.predicted) : 0.0;
+  }
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (n == 1) return all[0];
+  return all[0] > 0.0 ? all[1] / all[0] : 0.0;
+}
+
+}  // namespace sempp::lammps
