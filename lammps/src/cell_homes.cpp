@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "atom.h"
@@ -17,10 +18,12 @@ namespace sempp::lammps {
 using namespace LAMMPS_NS;
 
 namespace {
-constexpr int kPolymerizing = 1;
+constexpr int kPolymerizing = 1, kDepolymerizing = 2;
 }
 
-std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vector<int>& cells) {
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vector<int>& cells,
+                                                     const std::function<bool(int)>& keep,
+                                                     const std::function<double(int)>& value) {
   Atom* atom = lmp->atom;
   int ranks = 1;
   MPI_Comm_size(lmp->world, &ranks);
@@ -29,8 +32,9 @@ std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vec
   std::vector<std::vector<CellAtom>> outbox(ranks);
   for (int i = 0; i < atom->nlocal; ++i) {
     const int c = static_cast<int>(atom->molecule[i]) - 1;
-    if (!std::binary_search(cells.begin(), cells.end(), c)) continue;
-    CellAtom a{c, atom->type[i], atom->mask[i], state ? state[i] : 0, atom->tag[i], {}, radius ? radius[i] : 0.0};
+    if (!std::binary_search(cells.begin(), cells.end(), c) || (keep && !keep(i))) continue;
+    CellAtom a{c, atom->type[i], atom->mask[i], state ? state[i] : 0, atom->tag[i], {}, radius ? radius[i] : 0.0,
+               value ? value(i) : 0.0};
     lmp->domain->unmap(atom->x[i], atom->image[i], a.x);
     outbox[home_of(c, ranks)].push_back(a);
   }
@@ -39,6 +43,20 @@ std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vec
   for (auto& [c, list] : members)
     std::sort(list.begin(), list.end(), [](const CellAtom& a, const CellAtom& b) { return a.tag < b.tag; });
   return members;
+}
+
+std::set<int> home_cells(LAMMPS* lmp, const std::vector<bool>& types) {
+  Atom* atom = lmp->atom;
+  int ranks = 1;
+  MPI_Comm_size(lmp->world, &ranks);
+  std::set<int> mine;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (types[atom->type[i] - 1]) mine.insert(static_cast<int>(atom->molecule[i]) - 1);
+  std::vector<std::vector<int>> outbox(ranks);
+  for (const int c : mine) outbox[home_of(c, ranks)].push_back(c);
+  std::set<int> out;
+  for (const auto& r : send_to_ranks(lmp->world, outbox)) out.insert(r.value);
+  return out;
 }
 
 int insert_atoms(LAMMPS* lmp, const std::vector<NewAtom>& atoms, double t, std::int64_t& max_tag,
@@ -96,6 +114,36 @@ int insert_atoms(LAMMPS* lmp, const std::vector<NewAtom>& atoms, double t, std::
     atom->map_set();
   }
   return before;
+}
+
+std::size_t apply_coupled_events(LAMMPS* lmp, const std::vector<NewAtom>& copies, const std::vector<Removal>& removals,
+                                 double t, std::int64_t& max_tag, const std::string& who) {
+  Atom* atom = lmp->atom;
+  std::map<std::int64_t, double> removing;
+  for (const Removal& r : gather_to_all(lmp->world, removals)) removing[r.tag] = r.ramp;
+  double* phi = real_column(atom, "phi");
+  double *from = real_column(atom, "ramp_from"), *to = real_column(atom, "ramp_to");
+  double *start = real_column(atom, "ramp_start"), *duration = real_column(atom, "ramp_duration");
+  int* state = integer_column(atom, "phistate");
+  if (!removing.empty() && !(phi && from && to && start && duration && state))
+    lmp->error->all(FLERR, who + ": needs the per-atom values of fix property/atom d_phi i_phistate d_radius "
+                                 "d_ramp_from d_ramp_to d_ramp_start d_ramp_duration (see lammps/README.md)");
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (const auto it = removing.find(atom->tag[i]); it != removing.end())
+      state[i] = kDepolymerizing, from[i] = phi[i], to[i] = 0.0, start[i] = t, duration[i] = it->second;
+  auto all = gather_to_all(lmp->world, copies);
+  std::stable_sort(all.begin(), all.end(), [](const NewAtom& a, const NewAtom& b) { return a.cell < b.cell; });
+  insert_atoms(lmp, all, t, max_tag, who);
+  return all.size();
+}
+
+bigint first_step_at(LAMMPS* lmp, double t, double tol) {
+  const double dt = lmp->update->dt;
+  const bigint now = lmp->update->ntimestep;
+  bigint step = std::max<bigint>(now + 1, static_cast<bigint>(std::ceil((t - tol) / dt)) + 1);
+  while (static_cast<double>(step - 1) * dt < t - tol) ++step;
+  while (step - 1 > now && static_cast<double>(step - 2) * dt >= t - tol) --step;
+  return step;
 }
 
 }  // namespace sempp::lammps

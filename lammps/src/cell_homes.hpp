@@ -4,14 +4,19 @@
 //  - gather_at_homes: the atoms of chosen cells go to their homes (MPI_Alltoallv), in id order;
 //  - insert_atoms: new atoms decided by the homes, the same list on every rank (in the order that
 //    gives them ids: largest id ever used + 1, ...), each rank keeping those in its subdomain
-//    (Atom::data_atoms, as read_data), with phi ramping 0 -> 1 from t.
+//    (Atom::data_atoms, as read_data), with phi ramping 0 -> 1 from t;
+//  - apply_coupled_events: the copies and removals of remodeling events (migration, density-aware
+//    remodeling), decided at the homes, carried out by every rank.
 // The cost follows the cells involved and the ranks holding their atoms, not cells x ranks.
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "lammps.h"
+#include "lmptype.h"
 
 namespace sempp::lammps {
 
@@ -23,10 +28,18 @@ struct CellAtom {
   std::int64_t tag;
   double x[3];  // unwrapped (m)
   double radius;  // d_radius (> 0: a nucleus)
+  double value;   // what the gathering fix asked for (0 unless it did)
 };
 
-// On each home, the atoms of its cells among `cells` (sorted ids), by cell, in atom id order.
-std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS_NS::LAMMPS* lmp, const std::vector<int>& cells);
+// On each home, the atoms of its cells among `cells` (sorted ids), by cell, in atom id order; with
+// `keep`, only the local atoms i with keep(i); with `value`, CellAtom::value = value(i).
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS_NS::LAMMPS* lmp, const std::vector<int>& cells,
+                                                     const std::function<bool(int)>& keep = {},
+                                                     const std::function<double(int)>& value = {});
+
+// The cells this rank is home to among the molecules with atoms of the types `types` (atom type
+// - 1 -> wanted) on any rank.
+std::set<int> home_cells(LAMMPS_NS::LAMMPS* lmp, const std::vector<bool>& types);
 
 // A copy of an atom at x (unwrapped), phi 0 -> 1 over `ramp` (s).
 struct NewAtom {
@@ -39,8 +52,35 @@ struct NewAtom {
 // max_tag + 1, ... (max_tag: the caller's largest id ever used, raised to the largest present
 // first, so another fix's insertions are not reused); fails with a message naming `who` when one
 // falls outside the box. Returns the local index of the first new atom on this rank (new atoms
-// are [that, nlocal); their id order is the list's).
+// are [that, nlocal); their id order is the list's). Call it from pre_exchange: it drops the
+// ghosts (as fix deposit), so a fix reading ghosts on the same step must read them before
+// (post_integrate).
 int insert_atoms(LAMMPS_NS::LAMMPS* lmp, const std::vector<NewAtom>& atoms, double t, std::int64_t& max_tag,
                  const std::string& who);
+
+// The removal of atom `tag`: phi ramps from its value to 0 over `ramp` (s); fix sem/ramp deletes it.
+struct Removal {
+  std::int64_t tag;
+  double ramp;
+};
+
+// Every rank: the homes' coupled events (each home passes its own): the removals begun on the
+// atoms it holds, then the copies inserted in cell order (their ids follow from it, whatever the
+// rank count). Returns the number of copies, all ranks together.
+std::size_t apply_coupled_events(LAMMPS_NS::LAMMPS* lmp, const std::vector<NewAtom>& copies,
+                                 const std::vector<Removal>& removals, double t, std::int64_t& max_tag,
+                                 const std::string& who);
+
+// The first step n after the current one whose time (n - 1) dt reaches t, less tol (s).
+LAMMPS_NS::bigint first_step_at(LAMMPS_NS::LAMMPS* lmp, double t, double tol);
+
+// Events k = 1, 2, ... of every cell at start + k interval (the native processes' event clock).
+struct EventSchedule {
+  double start = 0.0, interval = 1.0;  // s
+  std::uint32_t done = 0;              // events so far
+  LAMMPS_NS::bigint next_step(LAMMPS_NS::LAMMPS* lmp) const {
+    return first_step_at(lmp, start + (done + 1) * interval, 1e-9 * interval);
+  }
+};
 
 }  // namespace sempp::lammps

@@ -7,7 +7,6 @@
 #include <exception>
 
 #include "atom.h"
-#include "cell_homes.hpp"
 #include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
@@ -23,17 +22,12 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-constexpr int kSteady = 0, kDepolymerizing = 2;
+constexpr int kSteady = 0;
 
 // A rank's partial shape sums of one cell, sent to its home.
 struct CellSums {
   int cell;
   cell::ShapeSums sums;
-};
-// The homes' decisions: atom `tag` is removed (phi 1 -> 0 over `ramp`).
-struct Removal {
-  std::int64_t tag;
-  double ramp;
 };
 
 Vec3 vec(const double* x) { return {x[0], x[1], x[2]}; }
@@ -94,37 +88,27 @@ void FixSemMigration::init() {
 // t of the step being taken (LAMMPS counts steps from 1, the native clock from 0).
 double FixSemMigration::now() const { return static_cast<double>(update->ntimestep - 1) * update->dt; }
 
-// The first step n after this one with t = (n - 1) dt >= t_event (less a tolerance of the interval).
-bigint FixSemMigration::step_at(double t_event) const {
-  const double dt = update->dt, tol = 1e-9 * migration_.interval;
-  bigint step = std::max<bigint>(update->ntimestep + 1, static_cast<bigint>(std::ceil((t_event - tol) / dt)) + 1);
-  while (static_cast<double>(step - 1) * dt < t_event - tol) ++step;
-  while (step - 1 > update->ntimestep && static_cast<double>(step - 2) * dt >= t_event - tol) --step;
-  return step;
-}
-
 // The first run: the homes learn their migrating cells and their centroids; the polarity is first
 // evaluated at the run's first step, the first event falls one interval later.
 void FixSemMigration::setup(int) {
   if (!started_) {
     started_ = true;
     first_step_ = update->ntimestep + 1;
-    start_ = static_cast<double>(update->ntimestep) * update->dt;
+    events_.start = static_cast<double>(update->ntimestep) * update->dt;
+    events_.interval = migration_.interval;
     polarity_every_ = std::max<bigint>(1, std::llround(polarity_.interval / update->dt));
     std::int64_t tag = 0;
     for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
     MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
-    for (const auto& [c, shape] : home_shapes(true)) {
-      Track& tr = tracks_[c];
-      tr.origin = tr.last = shape.centroid;
-    }
+    for (const int c : home_cells(lmp, migration_.types)) tracks_[c];
+    for (const auto& [c, shape] : home_shapes()) tracks_[c].origin = tracks_[c].last = shape.centroid;
   }
   schedule_next_event();
 }
 
-// The shapes of the migrating cells (all cells of the migrating types at the first setup) on their
-// homes, from the partial sums of the ranks holding their SCEs.
-std::map<int, cell::Shape> FixSemMigration::home_shapes(bool all_of_the_types) {
+// The shapes of the migrating cells on their homes, from the partial sums of the ranks holding
+// their SCEs.
+std::map<int, cell::Shape> FixSemMigration::home_shapes() {
   const Box box = open_box(dim_);
   const double* radius = real_column(atom, "radius");
   std::map<int, cell::ShapeSums> mine;
@@ -139,7 +123,7 @@ std::map<int, cell::Shape> FixSemMigration::home_shapes(bool all_of_the_types) {
   for (const auto& [c, sums] : mine) outbox[home_of(c, nprocs_)].push_back({c, sums});
   std::map<int, cell::ShapeSums> merged;  // in rank order: the same sums for the same decomposition
   for (const auto& r : send_to_ranks(world, outbox))
-    if (all_of_the_types || tracks_.count(r.value.cell)) merged[r.value.cell].merge(box, r.value.sums);
+    if (tracks_.count(r.value.cell)) merged[r.value.cell].merge(box, r.value.sums);
   std::map<int, cell::Shape> out;
   for (const auto& [c, sums] : merged) out[c] = sums.shape(box);
   return out;
@@ -153,7 +137,7 @@ void FixSemMigration::post_integrate() {
 void FixSemMigration::update_polarity() {
   const double dt = polarity_.interval > 0.0 ? polarity_.interval : update->dt;
   const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);
-  for (const auto& [c, shape] : home_shapes(false)) {
+  for (const auto& [c, shape] : home_shapes()) {
     Track& tr = tracks_.at(c);
     tr.polarity = next_polarity(polarity_, tr.polarity, shape,
                                 {seed_, rng::Stream::Polarity, step, static_cast<std::uint64_t>(c)}, dt, dim_);
@@ -161,14 +145,14 @@ void FixSemMigration::update_polarity() {
 }
 
 void FixSemMigration::schedule_next_event() {
-  next_event_ = step_at(start_ + (events_done_ + 1) * migration_.interval);
+  next_event_ = events_.next_step(lmp);
   next_reneighbor = next_event_;
 }
 
 void FixSemMigration::pre_exchange() {
   if (update->ntimestep != next_event_) return;
   migrate(now());
-  ++events_done_;
+  ++events_.done;
   schedule_next_event();
 }
 
@@ -209,20 +193,7 @@ void FixSemMigration::migrate(double t) {
     removals.push_back({r.tag, migration_.ramp});
   }
 
-  // Every rank: the removals on its atoms, then the copies in cell order (ids follow from it).
-  std::map<std::int64_t, double> removing;
-  for (const Removal& r : gather_to_all(world, removals)) removing[r.tag] = r.ramp;
-  double* phi = real_column(atom, "phi");
-  double *from = real_column(atom, "ramp_from"), *to = real_column(atom, "ramp_to");
-  double *start = real_column(atom, "ramp_start"), *duration = real_column(atom, "ramp_duration");
-  int* state = integer_column(atom, "phistate");
-  for (int i = 0; i < atom->nlocal; ++i)
-    if (const auto it = removing.find(atom->tag[i]); it != removing.end())
-      state[i] = kDepolymerizing, from[i] = phi[i], to[i] = 0.0, start[i] = t, duration[i] = it->second;
-  auto all_copies = gather_to_all(world, copies);
-  std::stable_sort(all_copies.begin(), all_copies.end(), [](const NewAtom& a, const NewAtom& b) { return a.cell < b.cell; });
-  insert_atoms(lmp, all_copies, t, max_tag_, "fix sem/migration");
-  moves_ += static_cast<double>(all_copies.size());
+  moves_ += static_cast<double>(apply_coupled_events(lmp, copies, removals, t, max_tag_, "fix sem/migration"));
 }
 
 // [1] coupled events made, [2] migrating cells, [3] mean net displacement of their centroids since
@@ -231,7 +202,7 @@ void FixSemMigration::migrate(double t) {
 double FixSemMigration::compute_vector(int n) {
   if (n == 0) return moves_;
   std::map<int, cell::Shape> now;
-  if (n == 2 || n == 3) now = home_shapes(false);
+  if (n == 2 || n == 3) now = home_shapes();
   double mine[2] = {0.0, 0.0}, all[2] = {0.0, 0.0};
   for (const auto& [c, tr] : tracks_) {
     const auto it = now.find(c);

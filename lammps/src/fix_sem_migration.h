@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "cell_homes.hpp"
 #include "fix.h"
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/sim/processes/anatomy.hpp"
@@ -57,8 +58,7 @@ class FixSemMigration : public LAMMPS_NS::Fix {
 
   [[noreturn]] void fail(const std::string& message);
   double now() const;
-  LAMMPS_NS::bigint step_at(double t) const;
-  std::map<int, cell::Shape> home_shapes(bool all_of_the_types);
+  std::map<int, cell::Shape> home_shapes();
   void update_polarity();
   void migrate(double t);
   void schedule_next_event();
@@ -70,10 +70,9 @@ class FixSemMigration : public LAMMPS_NS::Fix {
 
   std::map<int, Track> tracks_;  // cell id -> track, for the cells this rank is home to
   bool started_ = false;
-  double start_ = 0.0;                   // t of the first run's first step (s)
-  LAMMPS_NS::bigint first_step_ = 0;     // that step
+  LAMMPS_NS::bigint first_step_ = 0;     // the first run's first step
   LAMMPS_NS::bigint polarity_every_ = 1; // steps between polarity evaluations
-  std::uint32_t events_done_ = 0;        // events of every migrating cell so far
+  EventSchedule events_;                 // from the first run's first step
   LAMMPS_NS::bigint next_event_ = -1;
   std::int64_t max_tag_ = 0;  // largest atom id ever used (every rank)
   double moves_ = 0.0;        // coupled events made (every rank)

@@ -7,6 +7,7 @@
 #include "fix_sem_migration.h"
 #include "fix_sem_plate.h"
 #include "fix_sem_ramp.h"
+#include "fix_sem_remodeling.h"
 #include "fix_sem_walls.h"
 #include "force.h"
 #include "lammps.h"
@@ -25,6 +26,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/juxtacrine"] = &FixSemJuxtacrine::create;
   (*lmp->modify->fix_map)["sem/walls"] = &FixSemWalls::create;
   (*lmp->modify->fix_map)["sem/migration"] = &FixSemMigration::create;
+  (*lmp->modify->fix_map)["sem/remodeling"] = &FixSemRemodeling::create;
 }
 
 }  // namespace sempp::lammps

@@ -2,7 +2,7 @@
 """The examples of lammps/examples/ run as their headers say, on 2 MPI ranks: each folder's
 scenario becomes a data file (`sempp lammps-data`, after a native preparation where the example
 has one), `sempp-lammps` runs its input script to the end (the colony, the juxtacrine tissue and
-the migrating cell shortened with -var steps),
+the migrating cell shortened with -var steps; the circling pair with and without remodeling),
 and a dump written at the end converts back (`sempp from-lammps`) with every atom. The signaling
 fixes set up wrongly stop with messages that say what to change. The migrating cell's speed under
 LAMMPS matches the native engine's over 6 seeds.
@@ -113,6 +113,23 @@ class Examples(unittest.TestCase):
         self.assertLess(abs(net - predicted), 0.05 * predicted)
         self.assertGreater(net / path, 0.8)  # directed
 
+    def test_circling(self):
+        # 300 s after the native adhesion: with the quiescent cell remodeling its membrane (Fig. 14b)
+        # the cells stay together (centroids at most 26.5 um apart natively over 6 seeds); without
+        # (Fig. 14a) they part.
+        distances = {}
+        for remodel in ("yes", "no"):
+            atoms, loops, log = self.run_example(
+                "circling", "circling.toml", "in.circling",
+                ["--state", "prep/checkpoint/state.ckpt", "-o", "circling.data"],
+                prepare=["run", "circling.toml", "--out", "prep", "--threads", "1"], extra=["-var", "remodel", remodel])
+            self.assertEqual(loops[-1][0], "300000")
+            rows = re.findall(r"^\s*(\d+)\s+\d+\s+(\S+)\s+(\S+)\s+(\S+)\s*$", log, re.M)
+            self.assertEqual(rows[-1][:3], ("300000", "599", "599" if remodel == "yes" else "0"))
+            distances[remodel] = [float(d) for _, _, _, d in rows]
+        self.assertLess(max(distances["yes"]), 30e-6)
+        self.assertGreater(distances["no"][-1], 35e-6)
+
     def test_migration_speed_matches_native(self):
         # The same cell migrating 100 s natively (scenarios/migration_2d.toml) and under LAMMPS (the
         # example, 1 rank), 6 seeds each: the mean net displacements agree within 3 standard errors.
@@ -158,7 +175,8 @@ class Examples(unittest.TestCase):
                         "stages.equilibrate.duration=0.5"], cwd=work, capture_output=True, check=True)
         subprocess.run([SEMPP, "lammps-data", "juxtacrine.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
                         "juxtacrine.data"], cwd=work, capture_output=True, check=True)
-        script = open(os.path.join(work, "in.juxtacrine")).read()
+        with open(os.path.join(work, "in.juxtacrine")) as fh:
+            script = fh.read()
         membrane = re.search(r"^fix +membrane .*$", script, re.M).group(0)
         signal = re.search(r"^fix +signal .*$", script, re.M).group(0)
         without = script.replace(membrane, "")

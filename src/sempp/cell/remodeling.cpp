@@ -31,6 +31,11 @@ std::optional<PolarPick> polar_pick(const std::vector<double>& p, double pi_p, d
   return PolarPick{front[pick(front.size(), u_front)], rear[pick(rear.size(), u_rear)]};
 }
 
+DensityPick density_pick(const std::vector<double>& d, bool low_to_high, double u_grow, double u_shrink) {
+  const auto grow = extremes(d, low_to_high), shrink = extremes(d, !low_to_high);
+  return {grow[pick(grow.size(), u_grow)], shrink[pick(shrink.size(), u_shrink)]};
+}
+
 std::size_t pick(std::size_t n, double u) {
   return std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)));
 }

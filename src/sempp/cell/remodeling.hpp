@@ -26,6 +26,14 @@ struct PolarPick {
 std::optional<PolarPick> polar_pick(const std::vector<double>& p, double pi_p, double pi_dp, double u_front,
                                     double u_rear);
 
+// One density-aware remodeling event (Sec. 4.2) among candidates with densities d: low_to_high
+// copies one where d is highest and removes one where it is lowest (high_to_low the reverse), each
+// picked among the ties with the uniform deviates u_grow, u_shrink; indices into d (not empty).
+struct DensityPick {
+  std::size_t grow, shrink;
+};
+DensityPick density_pick(const std::vector<double>& d, bool low_to_high, double u_grow, double u_shrink);
+
 // One of n candidates, uniformly, from a uniform deviate u in (0, 1].
 std::size_t pick(std::size_t n, double u);
 

@@ -206,19 +206,40 @@ Strategy strategy(const ProcessConfig& c) {
   return st;
 }
 
+}  // namespace
+
+RemodelingSettings remodeling_settings(const ProcessConfig& c, const Scenario& sc) {
+  RemodelingSettings s;
+  s.ramp = config_number(c, "ramp", 1.0);
+  s.interval = config_has(c, "interval") ? config_number(c, "interval", 1.0) : s.ramp;
+  const Strategy st = strategy(c);
+  using M = RemodelingSettings::Metric;
+  using W = RemodelingSettings::Where;
+  s.metric = st.metric == "d_int" ? M::Internal : st.metric == "d_ext" ? M::External : M::Total;
+  s.where = st.where == "membrane" ? W::Membrane : st.where == "interior" ? W::Interior : W::All;
+  s.low_to_high = st.direction == "low_to_high";
+  s.types = acting_types(c, sc, "remodeling");
+  require(s.interval > 0.0, "processes.remodeling.interval", "> 0 s", s.interval);
+  return s;
+}
+
+bool remodels_at(const RemodelingSettings& s, bool membrane) {
+  using W = RemodelingSettings::Where;
+  return s.where == W::All || (s.where == W::Membrane) == membrane;
+}
+
+double remodeling_density(const RemodelingSettings& s, double d_int, double d_ext) {
+  using M = RemodelingSettings::Metric;
+  return s.metric == M::Internal ? d_int : s.metric == M::External ? d_ext : d_int + d_ext;
+}
+
+namespace {
+
 class Remodeling final : public Process {
  public:
-  Remodeling(const ProcessConfig& c, Simulation& sim)
-      : ramp_(config_number(c, "ramp", 1.0)),
-        interval_(config_has(c, "interval") ? config_number(c, "interval", 1.0) : ramp_),
-        types_(acting_types(c, sim.scenario(), "remodeling")) {
-    const Strategy st = strategy(c);
-    metric_ = st.metric == "d_int" ? 1 : st.metric == "d_ext" ? 2 : 0;
-    where_ = st.where == "membrane" ? 1 : st.where == "interior" ? 2 : 0;
-    low_to_high_ = st.direction == "low_to_high";
+  Remodeling(const ProcessConfig& c, Simulation& sim) : s_(remodeling_settings(c, sim.scenario())) {
     require_companion(sim.scenario(), "remodeling", "density");
-    if (where_ != 0) require_companion(sim.scenario(), "remodeling", "membrane");
-    require(interval_ > 0.0, "processes.remodeling.interval", "> 0 s", interval_);
+    if (s_.where != RemodelingSettings::Where::All) require_companion(sim.scenario(), "remodeling", "membrane");
   }
 
   void begin_stage(Simulation& sim) override {
@@ -226,14 +247,14 @@ class Remodeling final : public Process {
     if (clock_.started) return;
     clock_.begin(e.time());
     for (CellId c = 0; c < e.cells.size(); ++c)
-      if (e.cells[c].alive && types_[e.cells[c].type]) events_[c] = 0;
+      if (e.cells[c].alive && s_.types[e.cells[c].type]) events_[c] = 0;
   }
 
   void step(Simulation& sim) override {
     Engine& e = sim.engine();
     std::vector<CellId> due;
     for (auto& [c, n] : events_)
-      if (e.cells[c].alive && clock_.due(e.time(), n, interval_)) due.push_back(c);
+      if (e.cells[c].alive && clock_.due(e.time(), n, s_.interval)) due.push_back(c);
     if (due.empty()) return;
     const ElementStore& s = e.elements;
     const auto members = sce_members(s, due, true);
@@ -242,20 +263,15 @@ class Remodeling final : public Process {
       std::vector<Slot> eligible;
       std::vector<double> d;
       for (Slot i : members.at(c)) {
-        const bool membrane = s.flags[i] & flag::kMembrane;
-        if ((where_ == 1 && !membrane) || (where_ == 2 && membrane)) continue;
+        if (!remodels_at(s_, s.flags[i] & flag::kMembrane)) continue;
         eligible.push_back(i);
-        d.push_back(metric_ == 1   ? s.density_int[i]
-                    : metric_ == 2 ? s.density_ext[i]
-                                   : s.density_int[i] + s.density_ext[i]);
+        d.push_back(remodeling_density(s_, s.density_int[i], s.density_ext[i]));
       }
       if (eligible.size() < 2) continue;
-      // low_to_high: polymerize where the density is highest, depolymerize where it is lowest.
-      const auto grow = cell::extremes(d, low_to_high_), shrink = cell::extremes(d, !low_to_high_);
       const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Remodeling, e.step_index(), c});
-      const Slot f = eligible[grow[cell::pick(grow.size(), u[0])]];
-      const Slot r = eligible[shrink[cell::pick(shrink.size(), u[1])]];
-      if (f != r) coupled_event(e, f, r, ramp_);
+      const cell::DensityPick picked = cell::density_pick(d, s_.low_to_high, u[0], u[1]);
+      const Slot f = eligible[picked.grow], r = eligible[picked.shrink];
+      if (f != r) coupled_event(e, f, r, s_.ramp);
     }
   }
 
@@ -276,10 +292,7 @@ class Remodeling final : public Process {
   }
 
  private:
-  double ramp_, interval_;
-  std::vector<bool> types_;
-  int metric_ = 0, where_ = 0;
-  bool low_to_high_ = true;
+  RemodelingSettings s_;
   EventClock clock_;
   std::map<CellId, std::uint32_t> events_;
 };
