@@ -45,17 +45,25 @@ std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vec
   return members;
 }
 
-std::set<int> home_cells(LAMMPS* lmp, const std::vector<bool>& types) {
+std::map<int, AtomCount> home_cells(LAMMPS* lmp, const std::vector<bool>& types) {
   Atom* atom = lmp->atom;
   int ranks = 1;
   MPI_Comm_size(lmp->world, &ranks);
-  std::set<int> mine;
-  for (int i = 0; i < atom->nlocal; ++i)
-    if (types[atom->type[i] - 1]) mine.insert(static_cast<int>(atom->molecule[i]) - 1);
-  std::vector<std::vector<int>> outbox(ranks);
-  for (const int c : mine) outbox[home_of(c, ranks)].push_back(c);
-  std::set<int> out;
-  for (const auto& r : send_to_ranks(lmp->world, outbox)) out.insert(r.value);
+  const double* radius = real_column(atom, "radius");
+  std::map<int, AtomCount> mine;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!types[atom->type[i] - 1]) continue;
+    const int c = static_cast<int>(atom->molecule[i]) - 1;
+    AtomCount& n = mine.try_emplace(c, AtomCount{c, atom->type[i] - 1, 0, 0}).first->second;
+    ++n.atoms, n.sces += !(radius && radius[i] > 0.0);
+  }
+  std::vector<std::vector<AtomCount>> outbox(ranks);
+  for (const auto& [c, n] : mine) outbox[home_of(c, ranks)].push_back(n);
+  std::map<int, AtomCount> out;
+  for (const auto& r : send_to_ranks(lmp->world, outbox)) {
+    AtomCount& n = out.try_emplace(r.value.cell, AtomCount{r.value.cell, r.value.type, 0, 0}).first->second;
+    n.atoms += r.value.atoms, n.sces += r.value.sces;
+  }
   return out;
 }
 

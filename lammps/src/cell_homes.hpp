@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <functional>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -38,8 +37,13 @@ std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS_NS::LAMMPS* lmp, con
                                                      const std::function<double(int)>& value = {});
 
 // The cells this rank is home to among the molecules with atoms of the types `types` (atom type
-// - 1 -> wanted) on any rank.
-std::set<int> home_cells(LAMMPS_NS::LAMMPS* lmp, const std::vector<bool>& types);
+// - 1 -> wanted), with their cell type (atom type - 1) and their numbers of atoms and of SCEs
+// (d_radius = 0), all ranks together.
+struct AtomCount {
+  int cell, type;
+  std::uint32_t atoms, sces;
+};
+std::map<int, AtomCount> home_cells(LAMMPS_NS::LAMMPS* lmp, const std::vector<bool>& types);
 
 // A copy of an atom at x (unwrapped), phi 0 -> 1 over `ramp` (s).
 struct NewAtom {

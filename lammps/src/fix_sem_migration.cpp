@@ -100,7 +100,7 @@ void FixSemMigration::setup(int) {
     std::int64_t tag = 0;
     for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
     MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
-    for (const int c : home_cells(lmp, migration_.types)) tracks_[c];
+    for (const auto& [c, count] : home_cells(lmp, migration_.types)) tracks_[c];
     for (const auto& [c, shape] : home_shapes()) tracks_[c].origin = tracks_[c].last = shape.centroid;
   }
   schedule_next_event();

@@ -101,7 +101,7 @@ void FixSemRemodeling::setup(int) {
     std::int64_t tag = 0;
     for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
     MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
-    cells_ = home_cells(lmp, remodeling_.types);
+    for (const auto& [c, count] : home_cells(lmp, remodeling_.types)) cells_.insert(c);
   }
   next_event_ = next_reneighbor = events_.next_step(lmp);
 }

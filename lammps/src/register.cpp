@@ -2,6 +2,7 @@
 
 #include "fix_sem_bd.h"
 #include "fix_sem_cycle.h"
+#include "fix_sem_growth.h"
 #include "fix_sem_juxtacrine.h"
 #include "fix_sem_membrane.h"
 #include "fix_sem_migration.h"
@@ -27,6 +28,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/walls"] = &FixSemWalls::create;
   (*lmp->modify->fix_map)["sem/migration"] = &FixSemMigration::create;
   (*lmp->modify->fix_map)["sem/remodeling"] = &FixSemRemodeling::create;
+  (*lmp->modify->fix_map)["sem/growth"] = &FixSemGrowth::create;
 }
 
 }  // namespace sempp::lammps

@@ -1,5 +1,6 @@
 #include "sempp/sim/processes/growth.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include "sempp/core/error.hpp"
@@ -14,27 +15,13 @@ class Growth final : public Process {
  public:
   Growth(const ProcessConfig& config, Simulation& sim) {
     const Scenario& sc = sim.scenario();
-    // T: the configured duration, else that of the first stage running growth.
-    double T = config_number(config, "duration", 0.0);
-    if (T <= 0.0)
-      for (const StageDef& st : sc.stages)
-        if (std::find(st.processes.begin(), st.processes.end(), "growth") != st.processes.end()) {
-          T = st.duration;
-          break;
-        }
-    for (CellId c : sim.grow_cells()) {
-      const int type = sim.engine().cells[c].type;
-      const auto target = static_cast<std::uint32_t>(config_integer(config, "target", sc.types[type].elements));
-      cells_[c] = Cell{target, 0};
-    }
-    const int n_max = [&] {
-      std::uint32_t m = 1;
-      for (const auto& [id, cell] : cells_) m = std::max(m, cell.target);
-      return static_cast<int>(m);
-    }();
-    interval_ = T / n_max;
-    ramp_ = config_number(config, "ramp", interval_);
-    require(interval_ > 0.0, "processes.growth.duration", "> 0 s (or a stage running growth)", T);
+    const GrowthSettings s = growth_settings(config, sc);
+    for (CellId c : sim.grow_cells()) cells_[c] = Cell{s.target_of(sc.types[sim.engine().cells[c].type]), 0};
+    std::uint32_t n_max = 1;
+    for (const auto& [id, cell] : cells_) n_max = std::max(n_max, cell.target);
+    interval_ = s.duration / n_max;
+    ramp_ = s.ramp.value_or(interval_);
+    require(interval_ > 0.0, "processes.growth.duration", "> 0 s (or a stage running growth)", s.duration);
   }
 
   void begin_stage(Simulation& sim) override {
@@ -110,6 +97,20 @@ class Growth final : public Process {
 };
 
 }  // namespace
+
+GrowthSettings growth_settings(const ProcessConfig& c, const Scenario& sc) {
+  GrowthSettings s;
+  s.duration = config_number(c, "duration", 0.0);
+  if (s.duration <= 0.0)
+    for (const StageDef& st : sc.stages)
+      if (std::find(st.processes.begin(), st.processes.end(), "growth") != st.processes.end()) {
+        s.duration = st.duration;
+        break;
+      }
+  if (config_has(c, "ramp")) s.ramp = config_number(c, "ramp", 0.0);
+  if (config_has(c, "target")) s.target = static_cast<std::uint32_t>(config_integer(c, "target", 1));
+  return s;
+}
 
 ProcessInfo growth_process_info() {
   ProcessInfo info;

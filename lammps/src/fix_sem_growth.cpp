@@ -1,0 +1,142 @@
+#include "fix_sem_growth.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <exception>
+#include <vector>
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "exchange.hpp"
+#include "modify.h"
+#include "property_columns.hpp"
+#include "sempp/cell/remodeling.hpp"
+#include "sempp/integrate/rng.hpp"
+#include "sempp/io/scenario_file.hpp"
+#include "update.h"
+
+namespace sempp::lammps {
+
+using namespace LAMMPS_NS;
+
+FixSemGrowth::FixSemGrowth(LAMMPS* host, int narg, char** arg) : Fix(host, narg, arg) {
+  if (narg != 4) fail("expected fix ID all sem/growth FILE");
+  if (igroup != 0) fail("use the group all (cells are molecules of any group)");
+  try {  // LAMMPS has no exceptions: every sempp error becomes a LAMMPS error here
+    const Scenario sc = io::load_scenario(arg[3]).scenario;
+    const auto table = sc.processes.find("growth");  // absent when FILE sets none of its keys
+    growth_ = growth_settings(table != sc.processes.end() ? table->second : ProcessConfig{}, sc);
+    for (const CellTypeDef& t : sc.types) target_.push_back(growth_.target_of(t));
+    seed_ = sc.system.seed;
+    dim_ = sc.system.dimension;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  if (growth_.duration <= 0.0) fail("processes.growth.duration: expected > 0 s (or a stage of FILE running growth)");
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  vector_flag = 1;
+  size_vector = 2;
+  global_freq = 1;
+  extvector = 0;
+}
+
+void FixSemGrowth::fail(const std::string& message) { error->all(FLERR, std::string("fix sem/growth: ") + message); }
+
+int FixSemGrowth::setmask() { return FixConst::PRE_EXCHANGE; }
+
+void FixSemGrowth::init() {
+  if (domain->dimension != dim_)
+    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
+  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
+  if (atom->ntypes > static_cast<int>(target_.size()))
+    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(target_.size()) +
+         " cell types");
+  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
+  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
+    if (!real_column(atom, name))
+      fail(std::string("needs the per-atom value d_") + name +
+           " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
+           "see lammps/README.md)");
+  if (!integer_column(atom, "phistate")) fail("needs the per-atom value i_phistate (fix property/atom)");
+}
+
+// The first run: the homes learn their growing cells; N_max sets the interval.
+void FixSemGrowth::setup(int) {
+  if (!started_) {
+    started_ = true;
+    std::int64_t tag = 0;
+    for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
+    MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
+    std::uint32_t n_max = 1, all_max = 1;
+    for (const auto& [c, count] : home_cells(lmp, std::vector<bool>(target_.size(), true))) {
+      const std::uint32_t target = target_.at(count.type);
+      if (count.atoms >= target) continue;
+      growing_[c] = target;
+      n_max = std::max(n_max, target);
+    }
+    MPI_Allreduce(&n_max, &all_max, 1, MPI_UINT32_T, MPI_MAX, world);
+    events_.start = static_cast<double>(update->ntimestep) * update->dt;
+    events_.interval = growth_.duration / all_max;
+    ramp_ = growth_.ramp.value_or(events_.interval);
+  }
+  schedule_next_event();
+}
+
+void FixSemGrowth::schedule_next_event() {
+  int mine = growing_.empty() ? 0 : 1, any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  next_event_ = next_reneighbor = any ? events_.next_step(lmp) : -1;
+}
+
+void FixSemGrowth::pre_exchange() {
+  if (update->ntimestep != next_event_) return;
+  grow(static_cast<double>(update->ntimestep - 1) * update->dt);
+  ++events_.done;
+  schedule_next_event();
+}
+
+// Event of every growing cell (the native growth process's step).
+void FixSemGrowth::grow(double t) {
+  std::vector<int> here;
+  for (const auto& [c, target] : growing_) here.push_back(c);
+  std::vector<int> cells = gather_to_all(world, here);
+  std::sort(cells.begin(), cells.end());
+  const auto members = gather_at_homes(lmp, cells);
+  std::vector<NewAtom> copies;
+  const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);
+  for (auto it = growing_.begin(); it != growing_.end();) {
+    const auto [c, target] = *it;
+    const auto m = members.find(c);
+    std::vector<const CellAtom*> sces;
+    if (m != members.end())
+      for (const CellAtom& a : m->second)
+        if (a.radius <= 0.0) sces.push_back(&a);
+    const std::size_t atoms = m == members.end() ? 0 : m->second.size();
+    if (atoms >= target || sces.empty()) {  // grown (or gone)
+      it = growing_.erase(it);
+      continue;
+    }
+    const auto u = rng::uniforms({seed_, rng::Stream::Growth, step, static_cast<std::uint64_t>(c)});
+    const CellAtom& parent = *sces[cell::pick(sces.size(), u[0])];
+    copies.push_back({c, parent.type, parent.mask, {parent.x[0], parent.x[1], parent.x[2]}, 0.0, ramp_});
+    if (atoms + 1 >= target) it = growing_.erase(it);
+    else ++it;
+  }
+  auto all = gather_to_all(world, copies);
+  std::stable_sort(all.begin(), all.end(), [](const NewAtom& a, const NewAtom& b) { return a.cell < b.cell; });
+  insert_atoms(lmp, all, t, max_tag_, "fix sem/growth");
+  inserted_ += static_cast<double>(all.size());
+}
+
+// [1] atoms inserted, [2] cells still growing.
+double FixSemGrowth::compute_vector(int n) {
+  if (n == 0) return inserted_;
+  double mine = static_cast<double>(growing_.size()), all = 0.0;
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
+}  // namespace sempp::lammps
