@@ -6,6 +6,7 @@
 #include "fix_sem_juxtacrine.h"
 #include "fix_sem_membrane.h"
 #include "fix_sem_migration.h"
+#include "fix_sem_nucleus.h"
 #include "fix_sem_plate.h"
 #include "fix_sem_ramp.h"
 #include "fix_sem_remodeling.h"
@@ -29,6 +30,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["sem/migration"] = &FixSemMigration::create;
   (*lmp->modify->fix_map)["sem/remodeling"] = &FixSemRemodeling::create;
   (*lmp->modify->fix_map)["sem/growth"] = &FixSemGrowth::create;
+  (*lmp->modify->fix_map)["sem/nucleus"] = &FixSemNucleus::create;
 }
 
 }  // namespace sempp::lammps

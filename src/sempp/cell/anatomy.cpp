@@ -270,6 +270,27 @@ Shape fit_shape(const std::vector<Vec3>& positions, const Box& box) {
   return sums.shape(box);
 }
 
+NucleusPlan plan_nucleus(const std::vector<Vec3>& positions, const Box& box, double fraction, double radius,
+                         double r_eq) {
+  NucleusPlan plan;
+  plan.centre = fit_shape(positions, box).centroid;
+  const std::size_t n = positions.size();
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  double rg2 = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d2 = norm2(separation(box, positions[k], plan.centre));
+    by_distance.emplace_back(d2, k);
+    rg2 += d2;
+  }
+  const int dim = box.dim;
+  const double R = (dim == 3 ? std::sqrt(5.0 / 3.0) : std::sqrt(2.0)) * std::sqrt(rg2 / static_cast<double>(n));
+  plan.radius = radius > 0.0 ? radius : std::pow(fraction, 1.0 / dim) * R + 0.5 * r_eq;
+  std::sort(by_distance.begin(), by_distance.end());
+  const auto remove = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));
+  for (std::size_t k = 0; k < remove && k + 1 < n; ++k) plan.removed.push_back(by_distance[k].second);
+  return plan;
+}
+
 Vec3 orient_like(Vec3 axis, const Vec3& previous) {
   const double first = axis.x != 0.0 ? axis.x : axis.y != 0.0 ? axis.y : axis.z;
   if (norm2(previous) > 0.0 ? dot(axis, previous) < 0.0 : first < 0.0) axis = -axis;

@@ -105,6 +105,18 @@ std::vector<Shape> fit_shapes(const ElementStore& s, std::size_t cells, const Bo
 // The shape of one cell's SCE positions (images unwrapped about the first), as fit_shapes.
 Shape fit_shape(const std::vector<Vec3>& positions, const Box& box);
 
+// The nucleus of a cell without one (Sec. 4.1), from its SCE positions (images unwrapped about the
+// first): at the centroid c, radius R_nuc = `radius` if > 0, else f^(1/d) R + r_eq / 2 with R the
+// cell radius from its radius of gyration about c (sqrt(5/3) Rg in 3D, sqrt(2) Rg in 2D); the
+// round(f n) SCEs closest to c (ties in the order given, at most n - 1) make room for it.
+struct NucleusPlan {
+  Vec3 centre{};
+  double radius = 0.0;               // m
+  std::vector<std::size_t> removed;  // indices into the positions
+};
+NucleusPlan plan_nucleus(const std::vector<Vec3>& positions, const Box& box, double fraction, double radius,
+                         double r_eq);
+
 // The axis `axis` (sign arbitrary) oriented like `previous` (dot >= 0), so a polarity taken from a
 // shape does not flip between evaluations (Fig. 4: p and p-hat); with no previous direction, the
 // first non-zero component is made positive.

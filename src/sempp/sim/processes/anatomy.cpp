@@ -189,36 +189,24 @@ class Nucleus final : public Process {
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
     const Box& box = e.config().box;
-    const int dim = box.dim;
     std::vector<bool> has(e.cells.size(), false);
     for (Slot i = 0; i < s.slots(); ++i)
       if (s.alive(i) && s.kind[i] == ElementKind::Nucleus) has[s.cell[i]] = true;
-    const auto shapes = cell::fit_shapes(s, e.cells.size(), box);
-    std::vector<std::vector<std::pair<double, Slot>>> by_distance(e.cells.size());
-    std::vector<double> rg2(e.cells.size(), 0.0);
-    for (Slot i = 0; i < s.slots(); ++i) {
-      if (!s.alive(i) || s.kind[i] != ElementKind::Sce || has[s.cell[i]]) continue;
-      Vec3 d = box.minimum_image(s.position[i] - shapes[s.cell[i]].centroid);
-      if (dim == 2) d.z = 0.0;
-      by_distance[s.cell[i]].emplace_back(norm2(d), i);
-      rg2[s.cell[i]] += norm2(d);
-    }
+    std::vector<std::vector<Slot>> slots(e.cells.size());  // SCEs of the cells without a nucleus, in slot order
+    for (Slot i = 0; i < s.slots(); ++i)
+      if (s.alive(i) && s.kind[i] == ElementKind::Sce && !has[s.cell[i]]) slots[s.cell[i]].push_back(i);
     for (CellId c = 0; c < e.cells.size(); ++c) {
-      auto& list = by_distance[c];
-      if (!e.cells[c].alive || has[c] || list.size() < 2) continue;
+      if (!e.cells[c].alive || has[c] || slots[c].size() < 2) continue;
       const int type = e.cells[c].type;
-      const double r_eq = sim.scaled()[type].r_eq;
-      const double rg = std::sqrt(rg2[c] / static_cast<double>(list.size()));
-      const double R = (dim == 3 ? std::sqrt(5.0 / 3.0) : std::sqrt(2.0)) * rg;
-      const double r_nuc = radius_ > 0.0 ? radius_ : std::pow(fraction_, 1.0 / dim) * R + 0.5 * r_eq;
-      std::sort(list.begin(), list.end());
-      const auto remove = static_cast<std::size_t>(std::llround(fraction_ * static_cast<double>(list.size())));
-      for (std::size_t k = 0; k < remove && k + 1 < list.size(); ++k) e.remove_now(list[k].second);
+      std::vector<Vec3> positions;
+      for (Slot i : slots[c]) positions.push_back(s.position[i]);
+      const cell::NucleusPlan plan = cell::plan_nucleus(positions, box, fraction_, radius_, sim.scaled()[type].r_eq);
+      for (std::size_t k : plan.removed) e.remove_now(slots[c][k]);
       ElementInit init;
-      init.position = shapes[c].centroid;
+      init.position = plan.centre;
       init.cell = c;
       init.kind = ElementKind::Nucleus;
-      init.radius = r_nuc;
+      init.radius = plan.radius;
       init.drag = sim.scenario().types[type].nucleus_drag * sim.scaled()[type].eta;
       init.phi = 0.0;
       const Slot n = e.add_element(init);
