@@ -10,6 +10,7 @@
 #include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
+#include "modify.h"
 #include "property_columns.hpp"
 #include "update.h"
 
@@ -19,6 +20,32 @@ using namespace LAMMPS_NS;
 
 namespace {
 constexpr int kPolymerizing = 1, kDepolymerizing = 2;
+}
+
+std::string cell_fix_problem(LAMMPS* lmp, int dim, std::size_t cell_types) {
+  Atom* atom = lmp->atom;
+  if (lmp->domain->dimension != dim)
+    return "the scenario is " + std::to_string(dim) + "D, the LAMMPS domain " + std::to_string(lmp->domain->dimension) +
+           "D";
+  if (!atom->molecule_flag) return "needs molecule ids (atom_style molecular): a cell is a molecule";
+  if (atom->ntypes > static_cast<int>(cell_types))
+    return std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(cell_types) +
+           " cell types";
+  if (lmp->modify->find_fix_by_style("sem/ramp") < 0) return "needs fix sem/ramp (it runs the phi ramps this fix starts)";
+  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
+    if (!real_column(atom, name))
+      return std::string("needs the per-atom value d_") + name +
+             " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
+             "see lammps/README.md)";
+  if (!integer_column(atom, "phistate")) return "needs the per-atom value i_phistate (fix property/atom)";
+  return "";
+}
+
+std::int64_t largest_tag(LAMMPS* lmp) {
+  std::int64_t mine = 0, all = 0;
+  for (int i = 0; i < lmp->atom->nlocal; ++i) mine = std::max<std::int64_t>(mine, lmp->atom->tag[i]);
+  MPI_Allreduce(&mine, &all, 1, MPI_INT64_T, MPI_MAX, lmp->world);
+  return all;
 }
 
 std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vector<int>& cells,
@@ -71,10 +98,7 @@ int insert_atoms(LAMMPS* lmp, const std::vector<NewAtom>& atoms, double t, std::
                  const std::string& who) {
   Atom* atom = lmp->atom;
   if (atoms.empty()) return atom->nlocal;
-  std::int64_t mine = 0, present = 0;
-  for (int i = 0; i < atom->nlocal; ++i) mine = std::max<std::int64_t>(mine, atom->tag[i]);
-  MPI_Allreduce(&mine, &present, 1, MPI_INT64_T, MPI_MAX, lmp->world);
-  max_tag = std::max(max_tag, present);
+  max_tag = std::max(max_tag, largest_tag(lmp));
   std::string lines;
   char line[256];
   for (const NewAtom& a : atoms) {

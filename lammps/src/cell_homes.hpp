@@ -21,6 +21,14 @@ namespace sempp::lammps {
 
 inline int home_of(int cell, int ranks) { return cell % ranks; }
 
+// Why a fix that changes cells' atoms cannot run, or "" when it can: the LAMMPS domain must be
+// `dim`-D, atoms need molecule ids (a cell is a molecule), atom types at most the scenario's
+// `cell_types`, fix sem/ramp defined (it runs the phi ramps) and the property/atom columns.
+std::string cell_fix_problem(LAMMPS_NS::LAMMPS* lmp, int dim, std::size_t cell_types);
+
+// The largest atom id present, all ranks together.
+std::int64_t largest_tag(LAMMPS_NS::LAMMPS* lmp);
+
 // An atom of a cell, sent to the cell's home.
 struct CellAtom {
   int cell, type, mask, state;  // state: i_phistate (0 steady, 1 polymerizing, 2 depolymerizing)

@@ -150,13 +150,8 @@ void FixSemCycle::bind_columns() {
 }
 
 void FixSemCycle::init() {
-  if (domain->dimension != dim_)
-    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
-  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
+  if (const std::string why = cell_fix_problem(lmp, dim_, types_.size()); !why.empty()) fail(why);
   if (atom->map_style == Atom::MAP_NONE) fail("needs the atom map (atom_modify map array or hash)");
-  if (atom->ntypes > static_cast<int>(types_.size()))
-    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(types_.size()) + " cell types");
-  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
   bind_columns();
 }
 

@@ -7,11 +7,8 @@
 #include <vector>
 
 #include "atom.h"
-#include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
-#include "modify.h"
-#include "property_columns.hpp"
 #include "sempp/cell/remodeling.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/io/scenario_file.hpp"
@@ -48,28 +45,14 @@ void FixSemGrowth::fail(const std::string& message) { error->all(FLERR, std::str
 int FixSemGrowth::setmask() { return FixConst::PRE_EXCHANGE; }
 
 void FixSemGrowth::init() {
-  if (domain->dimension != dim_)
-    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
-  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
-  if (atom->ntypes > static_cast<int>(target_.size()))
-    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(target_.size()) +
-         " cell types");
-  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
-  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
-    if (!real_column(atom, name))
-      fail(std::string("needs the per-atom value d_") + name +
-           " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
-           "see lammps/README.md)");
-  if (!integer_column(atom, "phistate")) fail("needs the per-atom value i_phistate (fix property/atom)");
+  if (const std::string why = cell_fix_problem(lmp, dim_, target_.size()); !why.empty()) fail(why);
 }
 
 // The first run: the homes learn their growing cells; N_max sets the interval.
 void FixSemGrowth::setup(int) {
   if (!started_) {
     started_ = true;
-    std::int64_t tag = 0;
-    for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
-    MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
+    max_tag_ = largest_tag(lmp);
     std::uint32_t n_max = 1, all_max = 1;
     for (const auto& [c, count] : home_cells(lmp, std::vector<bool>(target_.size(), true))) {
       const std::uint32_t target = target_.at(count.type);

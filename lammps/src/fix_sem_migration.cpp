@@ -10,7 +10,6 @@
 #include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
-#include "modify.h"
 #include "property_columns.hpp"
 #include "sempp/cell/remodeling.hpp"
 #include "sempp/io/scenario_file.hpp"
@@ -70,19 +69,7 @@ void FixSemMigration::fail(const std::string& message) {
 int FixSemMigration::setmask() { return FixConst::POST_INTEGRATE | FixConst::PRE_EXCHANGE; }
 
 void FixSemMigration::init() {
-  if (domain->dimension != dim_)
-    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
-  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
-  if (atom->ntypes > static_cast<int>(migration_.types.size()))
-    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(migration_.types.size()) +
-         " cell types");
-  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
-  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
-    if (!real_column(atom, name))
-      fail(std::string("needs the per-atom value d_") + name +
-           " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
-           "see lammps/README.md)");
-  if (!integer_column(atom, "phistate")) fail("needs the per-atom value i_phistate (fix property/atom)");
+  if (const std::string why = cell_fix_problem(lmp, dim_, migration_.types.size()); !why.empty()) fail(why);
 }
 
 // t of the step being taken (LAMMPS counts steps from 1, the native clock from 0).
@@ -97,9 +84,7 @@ void FixSemMigration::setup(int) {
     events_.start = static_cast<double>(update->ntimestep) * update->dt;
     events_.interval = migration_.interval;
     polarity_every_ = std::max<bigint>(1, std::llround(polarity_.interval / update->dt));
-    std::int64_t tag = 0;
-    for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
-    MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
+    max_tag_ = largest_tag(lmp);
     for (const auto& [c, count] : home_cells(lmp, migration_.types)) tracks_[c];
     for (const auto& [c, shape] : home_shapes()) tracks_[c].origin = tracks_[c].last = shape.centroid;
   }

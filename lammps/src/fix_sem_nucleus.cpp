@@ -7,11 +7,8 @@
 
 #include "atom.h"
 #include "cell_homes.hpp"
-#include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
-#include "modify.h"
-#include "property_columns.hpp"
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
@@ -47,27 +44,13 @@ void FixSemNucleus::fail(const std::string& message) { error->all(FLERR, std::st
 int FixSemNucleus::setmask() { return FixConst::PRE_EXCHANGE; }
 
 void FixSemNucleus::init() {
-  if (domain->dimension != dim_)
-    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
-  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
-  if (atom->ntypes > static_cast<int>(r_eq_.size()))
-    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " + std::to_string(r_eq_.size()) +
-         " cell types");
-  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
-  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
-    if (!real_column(atom, name))
-      fail(std::string("needs the per-atom value d_") + name +
-           " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
-           "see lammps/README.md)");
-  if (!integer_column(atom, "phistate")) fail("needs the per-atom value i_phistate (fix property/atom)");
+  if (const std::string why = cell_fix_problem(lmp, dim_, r_eq_.size()); !why.empty()) fail(why);
 }
 
 // The first run's first step makes the nuclei (as the native process at its stage's start).
 void FixSemNucleus::setup(int) {
   if (done_) return;
-  std::int64_t tag = 0;
-  for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
-  MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
+  max_tag_ = largest_tag(lmp);
   at_ = next_reneighbor = update->ntimestep + 1;
 }
 

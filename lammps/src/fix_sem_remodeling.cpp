@@ -7,7 +7,6 @@
 
 #include "atom.h"
 #include "comm.h"
-#include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
 #include "memory.h"
@@ -68,19 +67,7 @@ void FixSemRemodeling::fail(const std::string& message) {
 int FixSemRemodeling::setmask() { return FixConst::POST_INTEGRATE | FixConst::PRE_EXCHANGE; }
 
 void FixSemRemodeling::init() {
-  if (domain->dimension != dim_)
-    fail("the scenario is " + std::to_string(dim_) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
-  if (!atom->molecule_flag) fail("needs molecule ids (atom_style molecular): a cell is a molecule");
-  if (atom->ntypes > static_cast<int>(remodeling_.types.size()))
-    fail(std::to_string(atom->ntypes) + " atom types, but the scenario has " +
-         std::to_string(remodeling_.types.size()) + " cell types");
-  if (modify->find_fix_by_style("sem/ramp") < 0) fail("needs fix sem/ramp (it runs the phi ramps this fix starts)");
-  for (const char* name : {"phi", "radius", "ramp_from", "ramp_to", "ramp_start", "ramp_duration"})
-    if (!real_column(atom, name))
-      fail(std::string("needs the per-atom value d_") + name +
-           " (fix property/atom d_phi i_phistate d_radius d_ramp_from d_ramp_to d_ramp_start d_ramp_duration; "
-           "see lammps/README.md)");
-  if (!integer_column(atom, "phistate")) fail("needs the per-atom value i_phistate (fix property/atom)");
+  if (const std::string why = cell_fix_problem(lmp, dim_, remodeling_.types.size()); !why.empty()) fail(why);
   membrane_ = nullptr;
   if (remodeling_.where != RemodelingSettings::Where::All) {
     const int k = modify->find_fix_by_style("sem/membrane");
@@ -98,9 +85,7 @@ void FixSemRemodeling::setup(int) {
     started_ = true;
     events_.start = static_cast<double>(update->ntimestep) * update->dt;
     events_.interval = remodeling_.interval;
-    std::int64_t tag = 0;
-    for (int i = 0; i < atom->nlocal; ++i) tag = std::max<std::int64_t>(tag, atom->tag[i]);
-    MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
+    max_tag_ = largest_tag(lmp);
     for (const auto& [c, count] : home_cells(lmp, remodeling_.types)) cells_.insert(c);
   }
   next_event_ = next_reneighbor = events_.next_step(lmp);

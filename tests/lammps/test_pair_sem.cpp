@@ -395,26 +395,47 @@ mean = [0.3, 0.6, 0.3, 0.2]
 sd = [0.05, 0.05, 0.02, 0.02]
 )";
 
+// A run of the data file under fix sem/bd and fix sem/ramp plus `fixes` (in that order), `dim`-D
+// with `boundary`, neighbour skin `skin` (m), dumping every `dump_every` steps at full precision
+// (`columns` beyond the properties); returns the dump's text and fix `id`'s global vector.
+struct FixRun {
+  std::string dump;
+  std::vector<double> vector;
+};
+FixRun run_fixes(MPI_Comm comm, const Fixture& fx, int dim, const std::string& boundary, double skin,
+                 const std::vector<std::string>& fixes, const std::string& id, int steps, int dump_every,
+                 const std::string& dump, const std::string& columns = "") {
+  auto* lmp = open_lammps(comm);
+  std::vector<std::string> script = read_commands(fx.data, fx.scenario, dim, boundary);
+  char neighbor[64];
+  std::snprintf(neighbor, sizeof neighbor, "neighbor %g bin", skin);
+  script.insert(script.end(), {neighbor, "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
+                               "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp"});
+  script.insert(script.end(), fixes.begin(), fixes.end());
+  script.insert(script.end(), {"dump d all custom " + std::to_string(dump_every) + " " + dump +
+                                   " id mol type x y z d_phi i_phistate d_radius" + columns,
+                               "dump_modify d format float %.17g", "run " + std::to_string(steps)});
+  for (const std::string& line : script) lmp->input->one(line);
+  FixRun out;
+  if (const int k = lmp->modify->find_fix(id.c_str()); k >= 0) {
+    LAMMPS_NS::Fix* fix = lmp->modify->fix[k];
+    for (int v = 0; fix->vector_flag && v < fix->size_vector; ++v) out.vector.push_back(fix->compute_vector(v));
+    if (fix->scalar_flag) out.vector.push_back(fix->compute_scalar());
+  }
+  delete lmp;
+  out.dump = io::read_file(dump);
+  return out;
+}
+
 struct ColonyRun {
   std::vector<io::LammpsAtom> atoms;  // at the end, by id
   std::vector<double> vector;         // fix sem/cycle's: divisions, inserted, cells, cells per phase
 };
 
 ColonyRun run_colony(MPI_Comm comm, const Fixture& fx, int steps, const std::string& dump) {
-  auto* lmp = open_lammps(comm);
-  std::vector<std::string> script = read_commands(fx.data, fx.scenario);
-  script.insert(script.end(), {
-           "neighbor 3e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
-           "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp", "fix cycle all sem/cycle " + fx.scenario,
-           "dump d all custom " + std::to_string(steps) + " " + dump + " id mol type x y z d_phi i_phistate d_radius",
-           "dump_modify d format float %.17g", "run " + std::to_string(steps)});
-  for (const std::string& line : script) lmp->input->one(line);
-  ColonyRun out;
-  auto* fix = lmp->modify->fix[lmp->modify->find_fix("cycle")];
-  for (int k = 0; k < fix->size_vector; ++k) out.vector.push_back(fix->compute_vector(k));
-  delete lmp;
-  out.atoms = io::read_lammps_dump(io::read_file(dump), dump, static_cast<std::uint64_t>(steps)).atoms;
-  return out;
+  const FixRun r = run_fixes(comm, fx, 3, "f f f", 3e-7, {"fix cycle all sem/cycle " + fx.scenario}, "cycle", steps,
+                             steps, dump);
+  return {io::read_lammps_dump(r.dump, dump, static_cast<std::uint64_t>(steps)).atoms, r.vector};
 }
 
 TEST(FixSemCycle, ColonyConservesAtomsOnAnyRankCountAndRunsTheNativeCycle) {
@@ -928,24 +949,11 @@ struct MigrationRun {
 };
 
 MigrationRun run_migration(MPI_Comm comm, const Fixture& fx, int dim, int steps, const std::string& dump) {
-  auto* lmp = open_lammps(comm);
-  std::vector<std::string> script = read_commands(fx.data, fx.scenario, dim, dim == 2 ? "s s p" : "s s s");
-  script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
-                               "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp",
-                               "fix migrate all sem/migration " + fx.scenario});
-  if (dim == 3) script.push_back("fix walls all sem/walls " + fx.scenario);
-  script.insert(script.end(), {"dump d all custom " + std::to_string(steps) + " " + dump +
-                                   " id mol type x y z d_phi i_phistate d_radius",
-                               "dump_modify d format float %.17g", "run " + std::to_string(steps)});
-  for (const std::string& line : script) lmp->input->one(line);
-  MigrationRun out;
-  auto* fix = lmp->modify->fix[lmp->modify->find_fix("migrate")];
-  for (int k = 0; k < fix->size_vector; ++k) out.vector.push_back(fix->compute_vector(k));
-  delete lmp;
-  const std::string text = io::read_file(dump);
-  out.start = io::read_lammps_dump(text, dump, 0).atoms;
-  out.end = io::read_lammps_dump(text, dump, static_cast<std::uint64_t>(steps)).atoms;
-  return out;
+  std::vector<std::string> fixes{"fix migrate all sem/migration " + fx.scenario};
+  if (dim == 3) fixes.push_back("fix walls all sem/walls " + fx.scenario);
+  const FixRun r = run_fixes(comm, fx, dim, dim == 2 ? "s s p" : "s s s", 5e-7, fixes, "migrate", steps, steps, dump);
+  return {io::read_lammps_dump(r.dump, dump, 0).atoms,
+          io::read_lammps_dump(r.dump, dump, static_cast<std::uint64_t>(steps)).atoms, r.vector};
 }
 
 Vec3 sce_centroid(const std::vector<io::LammpsAtom>& atoms) {
@@ -1088,18 +1096,10 @@ std::map<std::uint64_t, std::map<std::string, double>> dump_rows(const std::stri
 }
 
 std::string run_remodeling(MPI_Comm comm, const Fixture& fx, int steps, const std::string& dump) {
-  auto* lmp = open_lammps(comm);
-  std::vector<std::string> script = read_commands(fx.data, fx.scenario, 2, "s s p");
-  script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
-                               "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp",
-                               "fix membrane all sem/membrane " + fx.scenario,
-                               "fix remodel all sem/remodeling " + fx.scenario,
-                               "dump d all custom 500 " + dump +
-                                   " id mol type x y z d_phi i_phistate d_radius f_membrane[1] f_remodel[1] f_remodel[2]",
-                               "dump_modify d format float %.17g", "run " + std::to_string(steps)});
-  for (const std::string& line : script) lmp->input->one(line);
-  delete lmp;
-  return io::read_file(dump);
+  return run_fixes(comm, fx, 2, "s s p", 5e-7,
+                   {"fix membrane all sem/membrane " + fx.scenario, "fix remodel all sem/remodeling " + fx.scenario},
+                   "remodel", steps, 500, dump, " f_membrane[1] f_remodel[1] f_remodel[2]")
+      .dump;
 }
 
 TEST(FixSemRemodeling, DensitiesAndPicksFollowTheNativeRulesOnAnyRankCount) {
@@ -1212,22 +1212,10 @@ struct GrowthRun {
 };
 
 GrowthRun run_growth(MPI_Comm comm, const Fixture& fx, int steps, const std::string& dump) {
-  auto* lmp = open_lammps(comm);
   // Shrink-wrapped, at least the padded box of the data file (two atoms alone make no box).
-  std::vector<std::string> script = read_commands(fx.data, fx.scenario, 2, "m m p");
-  script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
-                               "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp",
-                               "fix grow all sem/growth " + fx.scenario,
-                               "dump d all custom " + std::to_string(steps) + " " + dump +
-                                   " id mol type x y z d_phi i_phistate d_radius",
-                               "dump_modify d format float %.17g", "run " + std::to_string(steps)});
-  for (const std::string& line : script) lmp->input->one(line);
-  GrowthRun out;
-  auto* fix = lmp->modify->fix[lmp->modify->find_fix("grow")];
-  for (int k = 0; k < fix->size_vector; ++k) out.vector.push_back(fix->compute_vector(k));
-  delete lmp;
-  out.atoms = io::read_lammps_dump(io::read_file(dump), dump, static_cast<std::uint64_t>(steps)).atoms;
-  return out;
+  const FixRun r = run_fixes(comm, fx, 2, "m m p", 5e-7, {"fix grow all sem/growth " + fx.scenario}, "grow", steps,
+                             steps, dump);
+  return {io::read_lammps_dump(r.dump, dump, static_cast<std::uint64_t>(steps)).atoms, r.vector};
 }
 
 // Radius of gyration of positions (m), and whether they form one cluster linked within `link`.
@@ -1309,17 +1297,9 @@ TEST(FixSemNucleus, SameNucleiAndRemovalsAsTheNativeProcess) {
   Fixture fx = signaling_fixture("nucleus.toml", kNucleus, false);  // the initial state
   const int steps = 2;
   auto run = [&](MPI_Comm comm, const std::string& dump) {
-    auto* lmp = open_lammps(comm);
-    std::vector<std::string> script = read_commands(fx.data, fx.scenario);
-    script.insert(script.end(), {"neighbor 5e-7 bin", "neigh_modify every 1 delay 0 check yes", "timestep 1e-3",
-                                 "fix bd all sem/bd " + fx.scenario, "fix ramp all sem/ramp",
-                                 "fix nucleus all sem/nucleus " + fx.scenario});
-    for (const std::string& line : dump_commands(dump, steps)) script.push_back(line);
-    script.push_back("run " + std::to_string(steps));
-    for (const std::string& line : script) lmp->input->one(line);
-    const double made = lmp->modify->fix[lmp->modify->find_fix("nucleus")]->compute_scalar();
-    delete lmp;
-    return std::pair{made, io::read_lammps_dump(io::read_file(dump), dump, steps).atoms};
+    const FixRun r = run_fixes(comm, fx, 3, "f f f", 5e-7, {"fix nucleus all sem/nucleus " + fx.scenario}, "nucleus",
+                               steps, steps, dump);
+    return std::pair{r.vector.at(0), io::read_lammps_dump(r.dump, dump, steps).atoms};
   };
   const auto [made, many] = run(MPI_COMM_WORLD, fx.dir + "/nucleus_np.dump");
   MPI_Comm alone;
