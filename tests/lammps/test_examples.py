@@ -4,8 +4,8 @@ scenario becomes a data file (`sempp lammps-data`, after a native preparation wh
 has one), `sempp-lammps` runs its input script to the end (the colony, the juxtacrine tissue and
 the migrating cell shortened with -var steps; the circling pair with and without remodeling),
 and a dump written at the end converts back (`sempp from-lammps`) with every atom. The signaling
-fixes set up wrongly stop with messages that say what to change. The migrating cell's speed under
-LAMMPS matches the native engine's over 6 seeds.
+fixes and the cell fixes set up wrongly stop with messages that say what to change. The migrating
+cell's speed under LAMMPS matches the native engine's over 6 seeds.
 
 usage: test_examples.py SEMPP SEMPP_LAMMPS SOURCE_DIR
 """
@@ -190,6 +190,37 @@ class Examples(unittest.TestCase):
                                    "set comm_modify cutoff to at least"),
         }
         env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1")
+        for name, (text, message) in cases.items():
+            with open(os.path.join(work, "in.bad"), "w") as fh:
+                fh.write(text)
+            p = subprocess.run([SEMPP_LAMMPS, "-in", "in.bad", "-var", "steps", "10", "-log", "none"], cwd=work,
+                               text=True, capture_output=True, env=env)
+            self.assertNotEqual(p.returncode, 0, name)
+            self.assertIn(message, p.stdout + p.stderr, name)
+
+    def test_cell_fix_errors(self):
+        # The circling example set up wrongly: each run stops at once with what to change.
+        work = tempfile.mkdtemp(prefix="sempp-lammps-cell-errors-")
+        self.addCleanup(shutil.rmtree, work, True)
+        src = os.path.join(SOURCE, "lammps", "examples", "circling")
+        for f in os.listdir(src):
+            shutil.copy(os.path.join(src, f), work)
+        subprocess.run([SEMPP, "run", "circling.toml", "--out", "prep", "--threads", "1", "--set",
+                        "stages.adhere.duration=0.1"], cwd=work, capture_output=True, check=True)
+        subprocess.run([SEMPP, "lammps-data", "circling.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
+                        "circling.data"], cwd=work, capture_output=True, check=True)
+        with open(os.path.join(work, "in.circling")) as fh:
+            script = fh.read()
+        membrane = re.search(r"^fix +membrane .*$", script, re.M).group(0)
+        cases = {
+            "no fix sem/ramp": (script.replace("fix             ramp all sem/ramp\n", ""), "needs fix sem/ramp"),
+            "no fix sem/membrane": (script.replace(membrane, "").replace(" f_membrane[1]", ""),
+                                    "needs the membrane flags: define fix sem/membrane"),
+            "3D domain": (script.replace("dimension       2", "dimension       3").replace("boundary        s s p",
+                                                                                         "boundary        s s s"),
+                          "the scenario is 2D"),
+        }
+        env = dict(os.environ, OMP_NUM_THREADS="1")
         for name, (text, message) in cases.items():
             with open(os.path.join(work, "in.bad"), "w") as fh:
                 fh.write(text)
