@@ -48,8 +48,14 @@ std::int64_t largest_tag(LAMMPS* lmp) {
   return all;
 }
 
-std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vector<int>& cells,
-                                                     const std::function<bool(int)>& keep,
+int largest_cell(LAMMPS* lmp) {
+  int mine = -1, all = -1;
+  for (int i = 0; i < lmp->atom->nlocal; ++i) mine = std::max(mine, static_cast<int>(lmp->atom->molecule[i]) - 1);
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, lmp->world);
+  return all;
+}
+
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::function<bool(int)>& keep,
                                                      const std::function<double(int)>& value) {
   Atom* atom = lmp->atom;
   int ranks = 1;
@@ -58,8 +64,8 @@ std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vec
   const int* state = integer_column(atom, "phistate");
   std::vector<std::vector<CellAtom>> outbox(ranks);
   for (int i = 0; i < atom->nlocal; ++i) {
+    if (!keep(i)) continue;
     const int c = static_cast<int>(atom->molecule[i]) - 1;
-    if (!std::binary_search(cells.begin(), cells.end(), c) || (keep && !keep(i))) continue;
     CellAtom a{c, atom->type[i], atom->mask[i], state ? state[i] : 0, atom->tag[i], {}, radius ? radius[i] : 0.0,
                value ? value(i) : 0.0};
     lmp->domain->unmap(atom->x[i], atom->image[i], a.x);
@@ -70,6 +76,12 @@ std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vec
   for (auto& [c, list] : members)
     std::sort(list.begin(), list.end(), [](const CellAtom& a, const CellAtom& b) { return a.tag < b.tag; });
   return members;
+}
+
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS* lmp, const std::vector<int>& cells) {
+  return gather_at_homes(lmp, [&](int i) {
+    return std::binary_search(cells.begin(), cells.end(), static_cast<int>(lmp->atom->molecule[i]) - 1);
+  });
 }
 
 std::map<int, AtomCount> home_cells(LAMMPS* lmp, const std::vector<bool>& types) {

@@ -26,8 +26,9 @@ inline int home_of(int cell, int ranks) { return cell % ranks; }
 // `cell_types`, fix sem/ramp defined (it runs the phi ramps) and the property/atom columns.
 std::string cell_fix_problem(LAMMPS_NS::LAMMPS* lmp, int dim, std::size_t cell_types);
 
-// The largest atom id present, all ranks together.
+// The largest atom id and the largest cell id (molecule - 1) present, all ranks together.
 std::int64_t largest_tag(LAMMPS_NS::LAMMPS* lmp);
+int largest_cell(LAMMPS_NS::LAMMPS* lmp);
 
 // An atom of a cell, sent to the cell's home.
 struct CellAtom {
@@ -38,11 +39,12 @@ struct CellAtom {
   double value;   // what the gathering fix asked for (0 unless it did)
 };
 
-// On each home, the atoms of its cells among `cells` (sorted ids), by cell, in atom id order; with
-// `keep`, only the local atoms i with keep(i); with `value`, CellAtom::value = value(i).
-std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS_NS::LAMMPS* lmp, const std::vector<int>& cells,
-                                                     const std::function<bool(int)>& keep = {},
+// On each home, the atoms of its cells that the ranks keep (local atoms i with keep(i)), by cell,
+// in atom id order; with `value`, CellAtom::value = value(i).
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS_NS::LAMMPS* lmp, const std::function<bool(int)>& keep,
                                                      const std::function<double(int)>& value = {});
+// The atoms of the cells `cells` (sorted ids: the same list on every rank).
+std::map<int, std::vector<CellAtom>> gather_at_homes(LAMMPS_NS::LAMMPS* lmp, const std::vector<int>& cells);
 
 // The cells this rank is home to among the molecules with atoms of the types `types` (atom type
 // - 1 -> wanted), with their cell type (atom type - 1) and their numbers of atoms and of SCEs

@@ -72,6 +72,12 @@ void FixSemMigration::init() {
   if (const std::string why = cell_fix_problem(lmp, dim_, migration_.types.size()); !why.empty()) fail(why);
 }
 
+// Whether local atom i belongs to a migrating cell: of a migrating type and present at the first
+// setup (cells made later have larger ids). Every rank decides it alone: no list of cells travels.
+bool FixSemMigration::migrates(int i) const {
+  return migration_.types[atom->type[i] - 1] && static_cast<int>(atom->molecule[i]) - 1 <= last_cell_;
+}
+
 // t of the step being taken (LAMMPS counts steps from 1, the native clock from 0).
 double FixSemMigration::now() const { return static_cast<double>(update->ntimestep - 1) * update->dt; }
 
@@ -85,6 +91,7 @@ void FixSemMigration::setup(int) {
     events_.interval = migration_.interval;
     polarity_every_ = std::max<bigint>(1, std::llround(polarity_.interval / update->dt));
     max_tag_ = largest_tag(lmp);
+    last_cell_ = largest_cell(lmp);
     for (const auto& [c, count] : home_cells(lmp, migration_.types)) tracks_[c];
     for (const auto& [c, shape] : home_shapes()) tracks_[c].origin = tracks_[c].last = shape.centroid;
   }
@@ -99,7 +106,7 @@ std::map<int, cell::Shape> FixSemMigration::home_shapes() {
   std::map<int, cell::ShapeSums> mine;
   for (int i = 0; i < atom->nlocal; ++i) {
     const int c = static_cast<int>(atom->molecule[i]) - 1;
-    if ((radius && radius[i] > 0.0) || !migration_.types[atom->type[i] - 1]) continue;
+    if ((radius && radius[i] > 0.0) || !migrates(i)) continue;
     double x[3];
     domain->unmap(atom->x[i], atom->image[i], x);
     mine[c].add(box, vec(x));
@@ -145,11 +152,7 @@ void FixSemMigration::pre_exchange() {
 // of all its SCEs, the polar distances of the steady ones, one pick at each end.
 void FixSemMigration::migrate(double t) {
   const Box box = open_box(dim_);
-  std::vector<int> here;
-  for (const auto& [c, tr] : tracks_) here.push_back(c);
-  std::vector<int> cells = gather_to_all(world, here);
-  std::sort(cells.begin(), cells.end());
-  const auto members = gather_at_homes(lmp, cells);
+  const auto members = gather_at_homes(lmp, [&](int i) { return migrates(i); });
   std::vector<NewAtom> copies;
   std::vector<Removal> removals;
   const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);

@@ -58,6 +58,7 @@ class FixSemMigration : public LAMMPS_NS::Fix {
 
   [[noreturn]] void fail(const std::string& message);
   double now() const;
+  bool migrates(int i) const;
   std::map<int, cell::Shape> home_shapes();
   void update_polarity();
   void migrate(double t);
@@ -75,6 +76,7 @@ class FixSemMigration : public LAMMPS_NS::Fix {
   EventSchedule events_;                 // from the first run's first step
   LAMMPS_NS::bigint next_event_ = -1;
   std::int64_t max_tag_ = 0;  // largest atom id ever used (every rank)
+  int last_cell_ = -1;        // largest cell id at the first setup (every rank)
   double moves_ = 0.0;        // coupled events made (every rank)
 };
 

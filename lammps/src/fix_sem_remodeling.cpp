@@ -8,7 +8,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "exchange.hpp"
 #include "memory.h"
 #include "modify.h"
 #include "property_columns.hpp"
@@ -86,6 +85,7 @@ void FixSemRemodeling::setup(int) {
     events_.start = static_cast<double>(update->ntimestep) * update->dt;
     events_.interval = remodeling_.interval;
     max_tag_ = largest_tag(lmp);
+    last_cell_ = largest_cell(lmp);
     for (const auto& [c, count] : home_cells(lmp, remodeling_.types)) cells_.insert(c);
   }
   next_event_ = next_reneighbor = events_.next_step(lmp);
@@ -95,9 +95,7 @@ void FixSemRemodeling::setup(int) {
 // ghosts until the step's borders).
 void FixSemRemodeling::post_integrate() {
   if (update->ntimestep != next_event_) return;
-  cells_all_ = gather_to_all(world, std::vector<int>(cells_.begin(), cells_.end()));
-  std::sort(cells_all_.begin(), cells_all_.end());
-  density_ = densities(cells_all_);
+  density_ = densities();
 }
 
 void FixSemRemodeling::pre_exchange() {
@@ -107,9 +105,15 @@ void FixSemRemodeling::pre_exchange() {
   next_event_ = next_reneighbor = events_.next_step(lmp);
 }
 
-// The density `metric` of every local SCE of `cells` (sorted; others 0): d_int and d_ext counted
+// Whether local atom i belongs to a remodeling cell: of a remodeling type and present at the first
+// setup (cells made later have larger ids). Every rank decides it alone: no list of cells travels.
+bool FixSemRemodeling::remodels(int i) const {
+  return remodeling_.types[atom->type[i] - 1] && static_cast<int>(atom->molecule[i]) - 1 <= last_cell_;
+}
+
+// The density `metric` of every local SCE of a remodeling cell (others 0): d_int and d_ext counted
 // over the SCEs among local and ghost atoms, as cell::count_density counts them natively.
-std::vector<double> FixSemRemodeling::densities(const std::vector<int>& cells) {
+std::vector<double> FixSemRemodeling::densities() {
   comm->forward_comm();  // the ghosts at this step's positions (fix sem/bd moved the owners)
   const double* radius = real_column(atom, "radius");
   const int n = atom->nlocal + atom->nghost;
@@ -123,8 +127,7 @@ std::vector<double> FixSemRemodeling::densities(const std::vector<int>& cells) {
   std::vector<double> out(static_cast<std::size_t>(atom->nlocal), 0.0);
   for (int i = 0; i < atom->nlocal; ++i) {
     set_arrays(i);
-    if (radius[i] != 0.0 || !std::binary_search(cells.begin(), cells.end(), static_cast<int>(atom->molecule[i]) - 1))
-      continue;
+    if (radius[i] != 0.0 || !remodels(i)) continue;
     const double r = radius_[atom->type[i] - 1];
     double& same = counts_[i][0];
     double& other = counts_[i][1];
@@ -139,16 +142,15 @@ std::vector<double> FixSemRemodeling::densities(const std::vector<int>& cells) {
 
 // Event of every remodeling cell (the native remodeling process's step).
 void FixSemRemodeling::remodel(double t) {
-  const std::vector<int>& cells = cells_all_;
   const std::vector<double>& d = density_;  // indices of the atoms before this step's insertions
   const double* radius = real_column(atom, "radius");
   const int* state = integer_column(atom, "phistate");
   auto takes_part = [&](int i) {
     if (i >= static_cast<int>(d.size())) return false;  // inserted at this step
     const bool membrane = membrane_ && membrane_->array_atom[i][0] > 0.5;
-    return radius[i] == 0.0 && state[i] == kSteady && remodels_at(remodeling_, membrane);
+    return radius[i] == 0.0 && state[i] == kSteady && remodels(i) && remodels_at(remodeling_, membrane);
   };
-  const auto members = gather_at_homes(lmp, cells, takes_part, [&](int i) { return d[i]; });
+  const auto members = gather_at_homes(lmp, takes_part, [&](int i) { return d[i]; });
   std::vector<NewAtom> copies;
   std::vector<Removal> removals;
   const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);

@@ -52,7 +52,8 @@ class FixSemRemodeling : public LAMMPS_NS::Fix {
  private:
   [[noreturn]] void fail(const std::string& message);
   void remodel(double t);
-  std::vector<double> densities(const std::vector<int>& cells);
+  bool remodels(int i) const;
+  std::vector<double> densities();
 
   RemodelingSettings remodeling_;
   std::vector<double> radius_;  // R_dens per cell type (m)
@@ -60,12 +61,12 @@ class FixSemRemodeling : public LAMMPS_NS::Fix {
   int dim_ = 3;
 
   std::set<int> cells_;  // the remodeling cells this rank is home to
-  std::vector<int> cells_all_;   // at an event step: all remodeling cells, sorted
   std::vector<double> density_;  // at an event step: the metric of each local atom
   bool started_ = false;
   EventSchedule events_;
   LAMMPS_NS::bigint next_event_ = -1;
   std::int64_t max_tag_ = 0;  // largest atom id ever used (every rank)
+  int last_cell_ = -1;        // largest cell id at the first setup (every rank)
   double moves_ = 0.0;        // coupled events made (every rank)
   LAMMPS_NS::Fix* membrane_ = nullptr;
   double** counts_ = nullptr;  // per local atom: d_int, d_ext at the last event  // fix sem/membrane (flags in column 1 of its per-atom array)
