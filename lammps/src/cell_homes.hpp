@@ -1,13 +1,16 @@
 #pragma once
-// Per-cell work under domain decomposition, shared by fix sem/cycle and fix sem/migration: each
-// cell (molecule m, cell id m - 1) has a home rank, id mod P, which alone decides for it.
+// Per-cell work under domain decomposition, shared by the fixes that change cells' atoms (sem/cycle,
+// sem/migration, sem/remodeling, sem/growth, sem/nucleus): each cell (molecule m, cell id m - 1)
+// has a home rank, id mod P, which alone decides for it.
+//  - home_cells: the homes learn their cells and their atom counts;
 //  - gather_at_homes: the atoms of chosen cells go to their homes (MPI_Alltoallv), in id order;
 //  - insert_atoms: new atoms decided by the homes, the same list on every rank (in the order that
 //    gives them ids: largest id ever used + 1, ...), each rank keeping those in its subdomain
 //    (Atom::data_atoms, as read_data), with phi ramping 0 -> 1 from t;
 //  - apply_coupled_events: the copies and removals of remodeling events (migration, density-aware
 //    remodeling), decided at the homes, carried out by every rank.
-// The cost follows the cells involved and the ranks holding their atoms, not cells x ranks.
+// The atoms sent follow the cells involved; the decisions go to every rank (data_atoms needs them
+// there), a few dozen bytes per cell and event.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -55,7 +58,8 @@ struct AtomCount {
 };
 std::map<int, AtomCount> home_cells(LAMMPS_NS::LAMMPS* lmp, const std::vector<bool>& types);
 
-// A copy of an atom at x (unwrapped), phi 0 -> 1 over `ramp` (s).
+// A new atom at x (unwrapped: a copy of an SCE, or a nucleus when radius > 0), phi 0 -> 1 over
+// `ramp` (s).
 struct NewAtom {
   int cell, type, mask;
   double x[3];
