@@ -172,38 +172,21 @@ void FixSemCycle::setup(int) {
   }
   started_ = true;
   bind_columns();
-  struct Count {
-    int cell, type, sces;
-  };
-  std::map<int, Count> mine;  // SCEs of each cycling cell on this rank
-  std::int64_t tag = 0;
-  int cell = -1;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    tag = std::max<std::int64_t>(tag, atom->tag[i]);
-    const int c = static_cast<int>(atom->molecule[i]) - 1;
-    if (c < 0) fail("atom " + std::to_string(atom->tag[i]) + " has no molecule id: every atom belongs to a cell");
-    cell = std::max(cell, c);
-    if (!types_[atom->type[i] - 1]) continue;
-    Count& n = mine.try_emplace(c, Count{c, atom->type[i] - 1, 0}).first->second;
-    n.sces += radius_[i] <= 0.0;
-  }
-  MPI_Allreduce(&tag, &max_tag_, 1, MPI_INT64_T, MPI_MAX, world);
-  MPI_Allreduce(&cell, &max_cell_, 1, MPI_INT, MPI_MAX, world);
-  std::vector<std::vector<Count>> outbox(nprocs_);
-  for (const auto& [c, n] : mine) outbox[home(c)].push_back(n);
-  std::map<int, Count> cells;
-  for (const auto& r : send_to_ranks(world, outbox)) {
-    Count& n = cells.try_emplace(r.value.cell, Count{r.value.cell, r.value.type, 0}).first->second;
-    n.sces += r.value.sces;
-  }
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->molecule[i] < 1)
+      fail("atom " + std::to_string(atom->tag[i]) + " has no molecule id: every atom belongs to a cell");
+  max_tag_ = largest_tag(lmp);
+  max_cell_ = largest_cell(lmp);
+  const std::map<int, AtomCount> cells = home_cells(lmp, types_);  // the cycling cells this rank is home to
   // growth_target = type: twice the SCEs of the type's first cell (lowest id) at the cycle's start.
-  std::vector<Count> firsts;
+  std::vector<AtomCount> firsts;
   for (const auto& [c, n] : cells)
-    if (std::none_of(firsts.begin(), firsts.end(), [&](const Count& f) { return f.type == n.type; })) firsts.push_back(n);
+    if (std::none_of(firsts.begin(), firsts.end(), [&](const AtomCount& f) { return f.type == n.type; }))
+      firsts.push_back(n);
   reference_.assign(types_.size(), 0);
   std::vector<int> first_cell(types_.size(), std::numeric_limits<int>::max());
-  for (const Count& f : gather_to_all(world, firsts))
-    if (f.cell < first_cell[f.type]) first_cell[f.type] = f.cell, reference_[f.type] = static_cast<std::uint32_t>(f.sces);
+  for (const AtomCount& f : gather_to_all(world, firsts))
+    if (f.cell < first_cell[f.type]) first_cell[f.type] = f.cell, reference_[f.type] = f.sces;
   // Every cycling cell begins the cycle at the run's first step (phase -1 ends then).
   const double t = static_cast<double>(update->ntimestep) * update->dt;
   for (const auto& [c, n] : cells) {

@@ -47,6 +47,30 @@ class Examples(unittest.TestCase):
         self.assertIn(f"{loops[-1][1]} elements", back)
         return atoms, loops, p.stdout
 
+    def prepared_example(self, name, scenario, data, overrides):
+        # A scratch copy of lammps/examples/NAME after its native preparation (`sempp run SCENARIO
+        # --set` each of `overrides`) and with its data file written from it.
+        work = tempfile.mkdtemp(prefix=f"sempp-lammps-{name}-")
+        self.addCleanup(shutil.rmtree, work, True)
+        shutil.copytree(os.path.join(SOURCE, "lammps", "examples", name), work, dirs_exist_ok=True)
+        subprocess.run([SEMPP, "run", scenario, "--out", "prep", "--threads", "1"]
+                       + [a for o in overrides for a in ("--set", o)],
+                       cwd=work, capture_output=True, check=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        subprocess.run([SEMPP, "lammps-data", "prep/scenario.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
+                        data], cwd=work, capture_output=True, check=True)
+        return work
+
+    def expect_stops(self, work, cases):
+        # Each case's input script stops at once, with its message.
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+        for name, (text, message) in cases.items():
+            with open(os.path.join(work, "in.bad"), "w") as fh:
+                fh.write(text)
+            p = subprocess.run([SEMPP_LAMMPS, "-in", "in.bad", "-var", "steps", "10", "-log", "none"], cwd=work,
+                               text=True, capture_output=True, env=env)
+            self.assertNotEqual(p.returncode, 0, name)
+            self.assertIn(message, p.stdout + p.stderr, name)
+
     def test_static_tissue(self):
         atoms, loops, _ = self.run_example("static_tissue", "tissue.toml", "in.static", ["-o", "tissue.data"])
         self.assertEqual(loops, [("1000", str(atoms))])
@@ -144,12 +168,7 @@ class Examples(unittest.TestCase):
                             "--set", "output.frames=false"], capture_output=True, check=True, env=env)
             with open(os.path.join(out, "cells.csv")) as fh:
                 native.append(float(list(csv.DictReader(fh))[-1]["net_displacement"]))
-            run = os.path.join(work, f"lammps{seed}")
-            shutil.copytree(os.path.join(SOURCE, "lammps", "examples", "migration"), run)
-            subprocess.run([SEMPP, "run", "migration.toml", "--out", "prep", "--threads", "1", "--set",
-                            f"system.seed={seed}"], cwd=run, capture_output=True, check=True, env=env)
-            subprocess.run([SEMPP, "lammps-data", "prep/scenario.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
-                            "migration.data"], cwd=run, capture_output=True, check=True)
+            run = self.prepared_example("migration", "migration.toml", "migration.data", [f"system.seed={seed}"])
             with open(os.path.join(run, "in.migration")) as fh:
                 script = fh.read().replace("migration.toml", "prep/scenario.toml")
             with open(os.path.join(run, "in.seed"), "w") as fh:
@@ -166,15 +185,8 @@ class Examples(unittest.TestCase):
     def test_signaling_errors(self):
         # The juxtacrine example's tissue with the signaling fixes set up wrongly: each run stops at
         # once with a message that says what to change.
-        work = tempfile.mkdtemp(prefix="sempp-lammps-errors-")
-        self.addCleanup(shutil.rmtree, work, True)
-        src = os.path.join(SOURCE, "lammps", "examples", "juxtacrine")
-        for f in os.listdir(src):
-            shutil.copy(os.path.join(src, f), work)
-        subprocess.run([SEMPP, "run", "juxtacrine.toml", "--out", "prep", "--threads", "1", "--set",
-                        "stages.equilibrate.duration=0.5"], cwd=work, capture_output=True, check=True)
-        subprocess.run([SEMPP, "lammps-data", "juxtacrine.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
-                        "juxtacrine.data"], cwd=work, capture_output=True, check=True)
+        work = self.prepared_example("juxtacrine", "juxtacrine.toml", "juxtacrine.data",
+                                     ["stages.equilibrate.duration=0.5"])
         with open(os.path.join(work, "in.juxtacrine")) as fh:
             script = fh.read()
         membrane = re.search(r"^fix +membrane .*$", script, re.M).group(0)
@@ -189,26 +201,11 @@ class Examples(unittest.TestCase):
                                    .replace("pair_style      sem juxtacrine.toml\npair_coeff      * *\n", ""),
                                    "set comm_modify cutoff to at least"),
         }
-        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1")
-        for name, (text, message) in cases.items():
-            with open(os.path.join(work, "in.bad"), "w") as fh:
-                fh.write(text)
-            p = subprocess.run([SEMPP_LAMMPS, "-in", "in.bad", "-var", "steps", "10", "-log", "none"], cwd=work,
-                               text=True, capture_output=True, env=env)
-            self.assertNotEqual(p.returncode, 0, name)
-            self.assertIn(message, p.stdout + p.stderr, name)
+        self.expect_stops(work, cases)
 
     def test_cell_fix_errors(self):
         # The circling example set up wrongly: each run stops at once with what to change.
-        work = tempfile.mkdtemp(prefix="sempp-lammps-cell-errors-")
-        self.addCleanup(shutil.rmtree, work, True)
-        src = os.path.join(SOURCE, "lammps", "examples", "circling")
-        for f in os.listdir(src):
-            shutil.copy(os.path.join(src, f), work)
-        subprocess.run([SEMPP, "run", "circling.toml", "--out", "prep", "--threads", "1", "--set",
-                        "stages.adhere.duration=0.1"], cwd=work, capture_output=True, check=True)
-        subprocess.run([SEMPP, "lammps-data", "circling.toml", "--state", "prep/checkpoint/state.ckpt", "-o",
-                        "circling.data"], cwd=work, capture_output=True, check=True)
+        work = self.prepared_example("circling", "circling.toml", "circling.data", ["stages.adhere.duration=0.1"])
         with open(os.path.join(work, "in.circling")) as fh:
             script = fh.read()
         membrane = re.search(r"^fix +membrane .*$", script, re.M).group(0)
@@ -220,14 +217,7 @@ class Examples(unittest.TestCase):
                                                                                          "boundary        s s s"),
                           "the scenario is 2D"),
         }
-        env = dict(os.environ, OMP_NUM_THREADS="1")
-        for name, (text, message) in cases.items():
-            with open(os.path.join(work, "in.bad"), "w") as fh:
-                fh.write(text)
-            p = subprocess.run([SEMPP_LAMMPS, "-in", "in.bad", "-var", "steps", "10", "-log", "none"], cwd=work,
-                               text=True, capture_output=True, env=env)
-            self.assertNotEqual(p.returncode, 0, name)
-            self.assertIn(message, p.stdout + p.stderr, name)
+        self.expect_stops(work, cases)
 
 
 if __name__ == "__main__":
