@@ -17,6 +17,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "sempp/cell/anatomy.hpp"
+#include "sempp/cell/growth.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/processes/cell_cycle.hpp"
 #include "sempp/sim/processes/common.hpp"
@@ -31,7 +32,6 @@ using cell::PhaseAction;
 
 namespace {
 
-constexpr double kDriveInterval = 0.05;  // s, as the native process refreshes the nuclei's drive
 constexpr int kPolymerizing = 1, kDepolymerizing = 2;
 
 // Decisions of the homes, applied by every rank to its own atoms.
@@ -95,15 +95,11 @@ FixSemCycle::FixSemCycle(LAMMPS* host, int narg, char** arg) : Fix(host, narg, a
   try {  // LAMMPS has no exceptions: every sempp error becomes a LAMMPS error here
     const Scenario sc = io::load_scenario(arg[3]).scenario;
     const ProcessConfig& c = sc.processes.at("cell_cycle");  // defaults where FILE has no table
-    model_ = cell_cycle_model(c);
+    settings_ = cell_cycle_settings(c);
     types_ = acting_types(c, sc, "cell_cycle");
     scaled_ = scaled_parameters(sc);
-    auto number = [&](const char* key) { return std::get<double>(c.at(key)); };
-    swelling_ = number("swelling"), spindle_ = number("spindle_force"), centering_ = number("centering_force");
-    min_daughter_ = number("min_daughter_fraction");
-    if (number("growth_centre_fraction") < 1.0)
+    if (settings_.growth_centre_fraction < 1.0)
       fail("processes.cell_cycle.growth_centre_fraction < 1 is not supported under LAMMPS (use 1)");
-    to_type_ = std::get<std::string>(c.at("growth_target")) == "type";
     seed_ = sc.system.seed;
     dim_ = sc.system.dimension;
   } catch (const std::exception& e) {
@@ -114,7 +110,7 @@ FixSemCycle::FixSemCycle(LAMMPS* host, int narg, char** arg) : Fix(host, narg, a
   force_reneighbor = 1;
   next_reneighbor = -1;
   vector_flag = 1;
-  size_vector = 3 + static_cast<int>(model_.phases.size());
+  size_vector = 3 + static_cast<int>(settings_.model.phases.size());
   global_freq = 1;
   extvector = 0;
   grow_arrays(atom->nmax);
@@ -196,18 +192,10 @@ void FixSemCycle::setup(int) {
   schedule_next_event();
 }
 
-// Growth (I) inserts n copies, one every T_I / n from the phase start.
-double FixSemCycle::copy_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.insertions); }
-
-double FixSemCycle::next_copy(const Timer& tr) const {
-  const bool growing = tr.phase >= 0 && model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions;
-  return growing ? tr.start + tr.grown * copy_interval(tr) : std::numeric_limits<double>::infinity();
-}
-
 void FixSemCycle::schedule_next_event() {
   const double dt = update->dt;
   double t_next = std::numeric_limits<double>::infinity();
-  for (const auto& [c, tr] : timers_) t_next = std::min({t_next, tr.start + tr.duration, next_copy(tr)});
+  for (const auto& [c, tr] : timers_) t_next = std::min({t_next, cell::phase_end(tr), cell::next_copy(settings_.model, tr)});
   bigint step = std::numeric_limits<bigint>::max();
   if (std::isfinite(t_next)) {  // the first step n with t = (n - 1) dt >= t_next - 1e-9
     step = std::max<bigint>(update->ntimestep + 1, static_cast<bigint>(std::ceil((t_next - 1e-9) / dt)) + 1);
@@ -233,7 +221,7 @@ void FixSemCycle::process_events(double t) {
   // 1. The homes' due cells; every rank sends the atoms of those cells to their homes.
   std::vector<int> due_here;
   for (const auto& [c, tr] : timers_)
-    if (t >= next_copy(tr) - 1e-9 || t >= tr.start + tr.duration - 1e-9) due_here.push_back(c);
+    if (cell::due(cell::next_copy(settings_.model, tr), t) || cell::due(cell::phase_end(tr), t)) due_here.push_back(c);
   std::vector<int> due = gather_to_all(world, due_here);
   std::sort(due.begin(), due.end());
   std::map<int, std::vector<CellAtom>> members = gather_at_homes(lmp, due);  // by cell, in id order
@@ -253,81 +241,61 @@ void FixSemCycle::process_events(double t) {
       insertions.push_back(in);
     };
     // Growth (I): a random SCE not being removed is duplicated at its position, phi over T_I / n.
-    if (t >= next_copy(tr) - 1e-9) {
+    if (cell::due(cell::next_copy(settings_.model, tr), t)) {
       std::vector<const CellAtom*> pool;
       for (const CellAtom& a : atoms)
         if (a.radius <= 0.0 && a.state != kDepolymerizing) pool.push_back(&a);
       if (!pool.empty()) {
-        const auto u = rng::uniforms({seed_, rng::Stream::Growth, static_cast<std::uint64_t>(update->ntimestep - 1),
-                                      static_cast<std::uint64_t>(c)});
-        const auto k = std::min(pool.size() - 1, static_cast<std::size_t>(u[0] * static_cast<double>(pool.size())));
-        copy_of(*pool[k], copy_interval(tr));
+        const auto step = static_cast<std::uint64_t>(update->ntimestep - 1);
+        copy_of(*pool[cell::growth_pick(seed_, step, static_cast<std::uint64_t>(c), pool.size())],
+                cell::copy_interval(tr));
         ++tr.grown;
       }
     }
-    if (t < tr.start + tr.duration - 1e-9) continue;
+    if (!cell::due(cell::phase_end(tr), t)) continue;
     // The phase ends: the next begins.
-    if (tr.phase >= 0 && model_.phases[tr.phase].action == PhaseAction::Cytokinesis && tr.second_nucleus != 0) {
-      releases.push_back({c, tr.first_nucleus, tr.second_nucleus});
-      tr.first_nucleus = tr.second_nucleus = 0;
-    }
-    tr.phase = tr.phase < 0 ? model_.start : model_.phases[tr.phase].next;
-    tr.start = t;
-    const cell::CyclePhase& phase = model_.phases[tr.phase];
-    tr.duration = cell::draw_duration(phase, {seed_, rng::Stream::CellCycle, tr.entries, static_cast<std::uint64_t>(c)});
-    ++tr.entries;
+    const cell::PhaseEntry entry = cell::enter_next_phase(settings_.model, tr, t, seed_, static_cast<std::uint64_t>(c));
+    if (entry.released[1] != 0)
+      releases.push_back({c, static_cast<std::int64_t>(entry.released[0]), static_cast<std::int64_t>(entry.released[1])});
     std::vector<Vec3> sces;
     const CellAtom* nucleus = nullptr;
     for (const CellAtom& a : atoms)
       if (a.radius > 0.0) nucleus = &a;
       else sces.push_back(vec(a.x));
-    switch (phase.action) {
+    switch (entry.action) {
       case PhaseAction::Rest: break;
-      case PhaseAction::Grow: {  // double: as many as it has; type: up to twice its type's newborn
-        tr.grown = 0;
-        const auto n = static_cast<std::uint32_t>(sces.size());
-        const std::uint32_t target = to_type_ && !atoms.empty() ? 2 * reference_[atoms.front().type - 1] : 2 * n;
-        tr.insertions = target > n ? target - n : 0;
+      case PhaseAction::Grow:
+        cell::start_growth(tr, static_cast<std::uint32_t>(sces.size()),
+                           atoms.empty() ? 0 : reference_[atoms.front().type - 1], settings_.to_type);
         break;
-      }
       case PhaseAction::Mitosis: {
         if (!nucleus)
           error->one(FLERR, "fix sem/cycle: cell " + std::to_string(c) +
                                 " enters mitosis without a nucleus (an atom of its molecule with d_radius > 0)");
         ramps.push_back({c, 0, nucleus->tag, 0.0, 1.0, tr.duration});
         copy_of(*nucleus, tr.duration);
-        tr.first_nucleus = nucleus->tag;  // the copy's id, the second pole, is set with the insertions
-        // The spindle starts along the cell's long axis, a random direction for a round cell.
-        const auto g = rng::normals({seed_, rng::Stream::CellCycle, tr.entries, static_cast<std::uint64_t>(c)},
-                                    std::uint64_t{1} << 32);
-        const cell::Shape shape = cell::fit_shape(sces, box);
-        Vec3 axis = shape.elongation > 1.05 ? shape.major : Vec3{g[0], g[1], dim_ == 3 ? g[2] : 0.0};
-        put(tr.axis, (1.0 / norm(axis)) * axis);
-        ramps.push_back({c, 0, 0, -1.0, swelling_, tr.duration});
+        tr.first_nucleus = static_cast<ElementId>(nucleus->tag);  // the copy, the second pole: with the insertions
+        tr.spindle_axis = cell::spindle_axis(cell::fit_shape(sces, box), dim_, seed_, tr, static_cast<std::uint64_t>(c));
+        ramps.push_back({c, 0, 0, -1.0, settings_.swelling, tr.duration});
         break;
       }
       case PhaseAction::Cytokinesis: {
         const CellAtom *a = nullptr, *b = nullptr;
         std::vector<const CellAtom*> sce_atoms;
         for (const CellAtom& x : atoms) {
-          if (x.tag == tr.first_nucleus) a = &x;
-          else if (x.tag == tr.second_nucleus) b = &x;
+          if (static_cast<ElementId>(x.tag) == tr.first_nucleus) a = &x;
+          else if (static_cast<ElementId>(x.tag) == tr.second_nucleus) b = &x;
           if (x.radius <= 0.0) sce_atoms.push_back(&x);
         }
         if (!a || !b) error->one(FLERR, "fix sem/cycle: cell " + std::to_string(c) + " lost a nucleus in mitosis");
         std::vector<Vec3> to_a, to_b;
         for (const CellAtom* x : sce_atoms) to_a.push_back(vec(x->x) - vec(a->x)), to_b.push_back(vec(x->x) - vec(b->x));
-        const double link = 1.5 * swelling_ * swelling_ * scaled_[a->type - 1].r_eq;
-        const auto side = cell::split_mother(to_a, to_b, link, min_daughter_);
+        const double link = cell::division_link(settings_.swelling, scaled_[a->type - 1].r_eq);
+        const auto side = cell::split_mother(to_a, to_b, link, settings_.min_daughter_fraction);
         moves.push_back({c, b->tag});
         for (std::size_t k = 0; k < sce_atoms.size(); ++k)
           if (side[k]) moves.push_back({c, sce_atoms[k]->tag});
-        ++tr.generation;
-        tr.born = t;
-        Timer daughter = tr;
-        daughter.entries = 1;  // its draws: keyed by its own id
-        daughter.first_nucleus = daughter.second_nucleus = 0;  // the mother drives the spindle
-        divisions.push_back({c, daughter});
+        divisions.push_back({c, cell::divide(tr, t)});
         ramps.push_back({c, 0, 0, -1.0, 1.0, tr.duration});
         ramps.push_back({c, 1, 0, -1.0, 1.0, tr.duration});
         break;
@@ -375,7 +343,7 @@ void FixSemCycle::process_events(double t) {
     const std::int64_t first_tag = max_tag_ - static_cast<std::int64_t>(atoms.size()) + 1;
     for (std::size_t k = 0; k < atoms.size(); ++k)
       if (atoms[k].radius > 0.0 && home(atoms[k].cell) == me_)
-        timers_.at(atoms[k].cell).second_nucleus = first_tag + static_cast<std::int64_t>(k);
+        timers_.at(atoms[k].cell).second_nucleus = static_cast<ElementId>(first_tag + static_cast<std::int64_t>(k));
     bind_columns();  // the columns may have grown
     for (int i = first; i < atom->nlocal; ++i) drive_[i][0] = drive_[i][1] = drive_[i][2] = 0.0;
     inserted_ += static_cast<double>(atoms.size());
@@ -404,7 +372,7 @@ void FixSemCycle::process_events(double t) {
 }
 
 void FixSemCycle::post_force(int) {
-  const auto every = std::max<bigint>(1, std::llround(kDriveInterval / update->dt));
+  const auto every = std::max<bigint>(1, std::llround(cell::kDriveInterval / update->dt));
   if ((update->ntimestep - 1) % every == 0) refresh_drive();
   double** f = atom->f;
   for (int i = 0; i < atom->nlocal; ++i)
@@ -463,22 +431,23 @@ void FixSemCycle::refresh_drive() {
     if (g.count > 0 && own && tr.phase >= 0) {
       const Vec3 centroid = (1.0 / g.count) * g.sum;
       const potentials::ScaledParams& p = scaled_[own->type - 1];
-      const PhaseAction act = model_.phases[tr.phase].action;
-      if (tr.second_nucleus != 0 && (act == PhaseAction::Mitosis || act == PhaseAction::Cytokinesis)) {
+      if (cell::spindle_drives(settings_.model, tr)) {
         const BodyNucleus *na = nullptr, *nb = nullptr;
         for (const BodyNucleus& n : g.nuclei) {
-          if (n.tag == tr.first_nucleus) na = &n;
-          if (n.tag == tr.second_nucleus) nb = &n;
+          if (static_cast<ElementId>(n.tag) == tr.first_nucleus) na = &n;
+          if (static_cast<ElementId>(n.tag) == tr.second_nucleus) nb = &n;
         }
         if (na && nb) {
           const auto f = cell::spindle_forces(box, centroid, {vec(na->x), na->radius, na->phi},
-                                              {vec(nb->x), nb->radius, nb->phi}, vec(tr.axis), spindle_, p.u0, p.r_eq);
+                                              {vec(nb->x), nb->radius, nb->phi}, tr.spindle_axis,
+                                              settings_.spindle_force, p.u0, p.r_eq);
           d.tag[0] = na->tag, d.tag[1] = nb->tag;
           put(d.f[0], f[0]), put(d.f[1], f[1]);
           total = f[0] + f[1];
         }
-      } else if (centering_ > 0.0) {
-        const Vec3 f = cell::centering_force(box, centroid, vec(own->x), own->radius, centering_, p.u0, p.r_eq);
+      } else if (settings_.centering_force > 0.0) {
+        const Vec3 f =
+            cell::centering_force(box, centroid, vec(own->x), own->radius, settings_.centering_force, p.u0, p.r_eq);
         d.tag[0] = own->tag;
         put(d.f[0], f);
         total = f;

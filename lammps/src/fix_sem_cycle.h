@@ -27,6 +27,7 @@
 #include "fix.h"
 #include "sempp/cell/cycle.hpp"
 #include "sempp/potentials/scaling.hpp"
+#include "sempp/sim/processes/cell_cycle.hpp"
 
 namespace sempp::lammps {
 
@@ -50,19 +51,11 @@ class FixSemCycle : public LAMMPS_NS::Fix {
 
   static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemCycle(lmp, narg, arg); }
 
-  double swelling() const { return swelling_; }  // phi_s: pair_style sem's reach covers it
+  double swelling() const { return settings_.swelling; }  // phi_s: pair_style sem's reach covers it
 
-  // One cell's cycle, on its home rank (trivially copyable: it travels to a daughter's home).
-  struct Timer {
-    std::int32_t phase = -1;  // -1: the cycle begins at the next event step
-    std::uint32_t entries = 0;
-    double start = 0.0, duration = 0.0;
-    std::uint32_t insertions = 0, grown = 0;
-    std::int64_t first_nucleus = 0, second_nucleus = 0;  // atom ids of the spindle poles (0: none)
-    double axis[3] = {0.0, 0.0, 0.0};                    // spindle axis drawn at M1
-    double born = 0.0;
-    std::uint32_t generation = 0;
-  };
+  // One cell's cycle, on its home rank (phase -1: it begins at the next event step); the spindle
+  // poles are atom ids.
+  using Timer = cell::CycleTimer;
 
  private:
   [[noreturn]] void fail(const std::string& message);
@@ -74,14 +67,10 @@ class FixSemCycle : public LAMMPS_NS::Fix {
   void process_events(double t);
   void refresh_drive();
   void schedule_next_event();
-  static double copy_interval(const Timer& tr);  // s between growth copies
-  double next_copy(const Timer& tr) const;       // time of the next growth copy (s), inf when none
 
-  cell::CycleModel model_;
+  CycleSettings settings_;
   std::vector<bool> types_;                        // atom type - 1 -> cycles
   std::vector<potentials::ScaledParams> scaled_;   // per atom type - 1
-  double swelling_ = 1.1, spindle_ = 100.0, centering_ = 100.0, min_daughter_ = 0.4;
-  bool to_type_ = false;                // growth_target = type
   std::vector<std::uint32_t> reference_;  // per atom type - 1: SCEs of the type's first cell at the start
   std::uint64_t seed_ = 1;
   int dim_ = 3, nprocs_ = 1, me_ = 0;

@@ -25,14 +25,7 @@ FixSemPlate::FixSemPlate(LAMMPS* host, int narg, char** arg) : Fix(host, narg, a
   try {  // LAMMPS has no exceptions: every sempp error becomes a LAMMPS error here
     const Scenario sc = io::load_scenario(arg[3]).scenario;
     dynamics_ = std::make_unique<ScenarioDynamics>(sc);
-    const ProcessConfig& c = sc.processes.at("creep");  // defaults where FILE has no table
-    const std::string rule = std::get<std::string>(c.at("rule"));
-    rule_ = rule == "printed" ? rheology::LoadRule::Printed : rule == "force" ? rheology::LoadRule::Force : rheology::LoadRule::Plate;
-    axis_ = std::get<std::string>(c.at("axis"))[0] - 'x';
-    if (rule_ == rheology::LoadRule::Force) {
-      if (!c.count("force")) fail("processes.creep.force: required with rule = \"force\" (N per top-layer atom)");
-      force_ = std::get<double>(c.at("force"));
-    }
+    settings_ = creep_settings(sc.processes.at("creep"), sc.system.dimension);  // defaults where FILE has no table
     r_eq_ = scaled_parameters(sc).front().r_eq;
   } catch (const std::exception& e) {
     fail(e.what());
@@ -60,7 +53,6 @@ int FixSemPlate::setmask() { return FixConst::FINAL_INTEGRATE; }
 void FixSemPlate::init() {
   if (domain->dimension != dynamics_->dim)
     fail("the scenario is " + std::to_string(dynamics_->dim) + "D, the LAMMPS domain " + std::to_string(domain->dimension) + "D");
-  if (axis_ >= dynamics_->dim) fail("processes.creep.axis is not an axis of this " + std::to_string(dynamics_->dim) + "D domain");
   int twice = 0, any = 0;
   for (int k = 0; k < modify->nfix; ++k)
     if (dynamic_cast<FixSemBd*>(modify->fix[k]))
@@ -72,7 +64,7 @@ void FixSemPlate::init() {
 
 // At the start of each run: the projected area of the plate and the load per atom.
 void FixSemPlate::setup(int) {
-  const int u = (axis_ + 1) % 3, v = (axis_ + 2) % 3;
+  const int u = (settings_.axis + 1) % 3, v = (settings_.axis + 2) % 3;
   std::vector<std::array<double, 2>> mine;
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) mine.push_back({atom->x[i][u], atom->x[i][v]});
@@ -80,7 +72,7 @@ void FixSemPlate::setup(int) {
   if (all.empty()) fail("its group has no atoms");
   area_ = rheology::convex_hull_area(all);
   atoms_ = static_cast<double>(all.size());
-  load_ = rheology::load_per_element(rule_, stress_, area_, all.size(), r_eq_, force_);
+  load_ = rheology::load_per_element(settings_.rule, stress_, area_, all.size(), r_eq_, settings_.force);
 }
 
 // The mean over the plate of y += (dt / eta)(F + load) + sqrt(2 D dt) xi, applied to every atom.
@@ -91,7 +83,7 @@ void FixSemPlate::final_integrate() {
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     Vec3 f{atom->f[i][0], atom->f[i][1], atom->f[i][2]};
-    f[axis_] += load_;
+    f[settings_.axis] += load_;
     const Vec3 dx = dynamics_->displacement(f, atom->type[i] - 1, radius && radius[i] > 0.0, atom->tag[i], info);
     for (int a = 0; a < 3; ++a) local[a] += dx[a];
     local[3] += 1.0;

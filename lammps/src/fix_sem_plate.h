@@ -12,7 +12,7 @@
 #include <string>
 
 #include "fix.h"
-#include "sempp/rheology/plates.hpp"
+#include "sempp/sim/processes/creep.hpp"
 #include "scenario_dynamics.hpp"
 
 namespace sempp::lammps {
@@ -33,9 +33,8 @@ class FixSemPlate : public LAMMPS_NS::Fix {
   [[noreturn]] void fail(const std::string& message);
 
   std::unique_ptr<ScenarioDynamics> dynamics_;
-  rheology::LoadRule rule_ = rheology::LoadRule::Plate;
-  int axis_ = 2;
-  double stress_ = 0.0, force_ = 0.0, r_eq_ = 0.0;
+  CreepSettings settings_;  // [processes.creep] of FILE (its stress: the keyword's)
+  double stress_ = 0.0, r_eq_ = 0.0;
   double load_ = 0.0, area_ = 0.0, atoms_ = 0.0;
 };
 

@@ -198,6 +198,54 @@ void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>
   }
 }
 
+double copy_interval(const CycleTimer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.insertions); }
+
+double next_copy(const CycleModel& m, const CycleTimer& tr) {
+  const bool growing = tr.phase >= 0 && m.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions;
+  return growing ? tr.start + tr.grown * copy_interval(tr) : std::numeric_limits<double>::infinity();
+}
+
+PhaseEntry enter_next_phase(const CycleModel& m, CycleTimer& tr, double t, std::uint64_t seed, std::uint64_t cell) {
+  PhaseEntry entry{PhaseAction::Rest, {}};
+  if (tr.phase >= 0 && m.phases[tr.phase].action == PhaseAction::Cytokinesis && tr.second_nucleus != 0) {
+    entry.released = {tr.first_nucleus, tr.second_nucleus};
+    tr.first_nucleus = tr.second_nucleus = 0;
+  }
+  tr.phase = tr.phase < 0 ? m.start : m.phases[tr.phase].next;
+  tr.start = t;
+  tr.duration = draw_duration(m.phases[tr.phase], {seed, rng::Stream::CellCycle, tr.entries, cell});
+  ++tr.entries;
+  entry.action = m.phases[tr.phase].action;
+  return entry;
+}
+
+void start_growth(CycleTimer& tr, std::uint32_t sces, std::uint32_t type_reference, bool to_type) {
+  const std::uint32_t target = to_type ? 2 * type_reference : 2 * sces;
+  tr.grown = 0;
+  tr.insertions = target > sces ? target - sces : 0;
+}
+
+Vec3 spindle_axis(const Shape& shape, int dim, std::uint64_t seed, const CycleTimer& tr, std::uint64_t cell) {
+  const auto g = rng::normals({seed, rng::Stream::CellCycle, tr.entries, cell}, std::uint64_t{1} << 32);
+  const Vec3 axis = shape.elongation > 1.05 ? shape.major : Vec3{g[0], g[1], dim == 3 ? g[2] : 0.0};
+  return (1.0 / norm(axis)) * axis;
+}
+
+CycleTimer divide(CycleTimer& mother, double t) {
+  mother.born = t;
+  ++mother.generation;
+  CycleTimer daughter = mother;
+  daughter.entries = 1;  // its draws: keyed by its own id
+  daughter.first_nucleus = daughter.second_nucleus = 0;
+  return daughter;
+}
+
+bool spindle_drives(const CycleModel& m, const CycleTimer& tr) {
+  if (tr.phase < 0 || tr.second_nucleus == 0) return false;
+  const PhaseAction act = m.phases[tr.phase].action;
+  return act == PhaseAction::Mitosis || act == PhaseAction::Cytokinesis;
+}
+
 Cell daughter_of(const Cell& mother) {
   Cell d;
   d.type = mother.type;

@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "sempp/cell/anatomy.hpp"
 #include "sempp/core/box.hpp"
 #include "sempp/core/cell_table.hpp"
+#include "sempp/core/ids.hpp"
 #include "sempp/core/vec.hpp"
 #include "sempp/integrate/rng.hpp"
 
@@ -32,6 +34,66 @@ struct CycleModel {
   std::vector<CyclePhase> phases;
   int start = 0;  // phase a cell is in when the cycle begins
 };
+
+// One cell's place in its cycle, kept by the executor (the native process; fix sem/cycle on the
+// cell's home rank). Trivially copyable: it travels between MPI ranks.
+struct CycleTimer {
+  std::int32_t phase = -1;                 // index into the model's phases; -1: not begun
+  std::uint32_t entries = 0;               // phases entered so far: the counter of the duration draws
+  double start = 0.0, duration = 0.0;      // of the current phase (s)
+  std::uint32_t insertions = 0, grown = 0; // grow: copies to make over the phase, made so far
+  ElementId first_nucleus = 0, second_nucleus = 0;  // M1, M2: the spindle poles (0: no spindle); the
+                                                    // second goes to the daughter
+  Vec3 spindle_axis{};                     // drawn at M1: the poles' axis while they coincide
+  double born = 0.0;                       // start of the division that made the cell (founders: cycle start)
+  std::uint32_t generation = 0;
+};
+
+// An event due at time t_event happens at the first step whose time t has t >= t_event - 1e-9 s.
+inline bool due(double t_event, double t) { return t >= t_event - 1e-9; }
+
+// Growth (I): n copies, one every T_I / n from the phase start (s between copies).
+double copy_interval(const CycleTimer& tr);
+// Time of the next growth copy (s); infinity outside grow or once all n are made.
+double next_copy(const CycleModel& m, const CycleTimer& tr);
+// Time the current phase ends (s).
+inline double phase_end(const CycleTimer& tr) { return tr.start + tr.duration; }
+
+// Phase entry at time t: the timer moves to the phase after its own (the model's start when not
+// begun), with a duration drawn from the key (seed, CellCycle, entries, cell). Returns the new
+// phase's action, for the executor to carry out (growth: start_growth; mitosis: the second nucleus
+// and spindle_axis; cytokinesis: split_mother and divide). Leaving cytokinesis releases the
+// spindle: its poles are returned in `released` (0 when none) and cleared from the timer.
+struct PhaseEntry {
+  PhaseAction action;
+  std::array<ElementId, 2> released{};
+};
+PhaseEntry enter_next_phase(const CycleModel& m, CycleTimer& tr, double t, std::uint64_t seed, std::uint64_t cell);
+
+// Growth (I) begins with `sces` SCEs: to double them (to_type false, the paper), or up to twice
+// `type_reference`, the SCEs its type's cells began the cycle with (to_type, size regulation).
+void start_growth(CycleTimer& tr, std::uint32_t sces, std::uint32_t type_reference, bool to_type);
+
+// M1: the spindle starts along the cell's long axis when its elongation exceeds 1.05 (Hertwig's
+// rule: the shape carries the constraints of the surrounding tissue), else along a random unit
+// vector (z = 0 in 2D) keyed by (seed, CellCycle, entries, cell) at a sub-counter no duration
+// redraw reaches.
+Vec3 spindle_axis(const Shape& shape, int dim, std::uint64_t seed, const CycleTimer& tr, std::uint64_t cell);
+
+// M2: SCEs of the swollen mother are linked within 1.5 r_eq times its pair factor phi_s^2 (m).
+inline double division_link(double swelling, double r_eq) { return 1.5 * swelling * swelling * r_eq; }
+
+// M2 at time t: the mother's division count and birth time move on; returns the daughter's timer
+// (the same phase and clock, its own duration draws keyed by its own id, no spindle to drive: the
+// mother drives it until cytokinesis ends).
+CycleTimer divide(CycleTimer& mother, double t);
+
+// M1 and M2 with both poles: the spindle drives the nuclei (spindle_forces); otherwise the nucleus
+// is centred (centering_force).
+bool spindle_drives(const CycleModel& m, const CycleTimer& tr);
+
+// The nuclei's drive is refreshed every 0.05 s (s); it holds between refreshes.
+inline constexpr double kDriveInterval = 0.05;
 
 // Checks the model: names unique, every `next` valid, a mitosis phase followed by a cytokinesis
 // phase and every cytokinesis phase preceded by a mitosis one, durations mean > 0, sd >= 0.
@@ -73,7 +135,7 @@ std::vector<std::uint8_t> split_mother(const std::vector<Vec3>& to_a, const std:
 void join_fragments(const std::vector<Vec3>& position, std::vector<std::uint8_t>& side, double link,
                     std::array<std::size_t, 2> keep = {SIZE_MAX, SIZE_MAX});
 
-// The nuclei's drive (docs/model.md), shared by the native process and fix sem/cycle:
+// The nuclei's drive (docs/model.md):
 //  - M1 and M2: the two nuclei a, b are the poles of the mitotic spindle, held at y_c -+ (L/2) u
 //    about the body's SCE centroid y_c, L = R_a + R_b, u the unit vector a -> b (`axis` while the
 //    poles coincide, |ab| <= 1e-3 R_a): F_k = f_s (u0/r_eq) phi_b (target_k - y_k) / L;

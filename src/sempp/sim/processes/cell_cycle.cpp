@@ -8,6 +8,7 @@
 
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/cell/cycle.hpp"
+#include "sempp/cell/growth.hpp"
 #include "sempp/core/bytes.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/potentials/scaling.hpp"
@@ -57,21 +58,26 @@ cell::CycleModel cell_cycle_model(const ProcessConfig& c) {
   return m;
 }
 
+CycleSettings cell_cycle_settings(const ProcessConfig& c) {
+  CycleSettings s;
+  s.model = cell_cycle_model(c);
+  if (s.model.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
+  auto number = [&](const char* key) { return std::get<double>(c.at(key)); };
+  s.swelling = number("swelling");
+  s.growth_centre_fraction = number("growth_centre_fraction");
+  s.spindle_force = number("spindle_force");
+  s.centering_force = number("centering_force");
+  s.min_daughter_fraction = number("min_daughter_fraction");
+  s.to_type = std::get<std::string>(c.at("growth_target")) == "type";
+  return s;
+}
+
 namespace {
 
 class CellCycle final : public Process {
  public:
   CellCycle(const ProcessConfig& c, Simulation& sim)
-      : model_(cell_cycle_model(c)),
-        types_(acting_types(c, sim.scenario(), "cell_cycle")),
-        swelling_(config_number(c, "swelling", 1.1)),
-        centre_fraction_(config_number(c, "growth_centre_fraction", 1.0)),
-        spindle_(config_number(c, "spindle_force", 100.0)),
-        centering_(config_number(c, "centering_force", 100.0)),
-        min_daughter_(config_number(c, "min_daughter_fraction", 0.4)),
-        to_type_(std::get<std::string>(c.at("growth_target")) == "type") {
-    if (model_.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
-  }
+      : settings_(cell_cycle_settings(c)), model_(settings_.model), types_(acting_types(c, sim.scenario(), "cell_cycle")) {}
 
   void begin_stage(Simulation& sim) override {
     Engine& e = sim.engine();
@@ -87,9 +93,8 @@ class CellCycle final : public Process {
     }
     for (CellId c = 0; c < e.cells.size(); ++c)
       if (e.cells[c].alive && types_[e.cells[c].type] && !timers_.count(c)) {
-        Timer& tr = timers_[c];
-        tr.born = e.time();
-        enter(sim, c, model_.start);
+        timers_[c].cycle.born = e.time();
+        enter_next_phase(sim, c);
       }
   }
 
@@ -99,13 +104,11 @@ class CellCycle final : public Process {
     std::vector<CellId> growing, ending;
     for (const auto& [c, tr] : timers_) {
       if (!e.cells[c].alive) continue;
-      if (model_.phases[tr.phase].action == PhaseAction::Grow && tr.grown < tr.insertions &&
-          t >= tr.start + tr.grown * grow_interval(tr) - 1e-9)
-        growing.push_back(c);
-      if (t >= tr.start + tr.duration - 1e-9) ending.push_back(c);
+      if (cell::due(cell::next_copy(model_, tr.cycle), t)) growing.push_back(c);
+      if (cell::due(cell::phase_end(tr.cycle), t)) ending.push_back(c);
     }
     if (!growing.empty()) grow(sim, growing);
-    for (CellId c : ending) enter(sim, c, model_.phases[timers_.at(c).phase].next);
+    for (CellId c : ending) enter_next_phase(sim, c);
     drive_nuclei(sim);
   }
 
@@ -113,7 +116,7 @@ class CellCycle final : public Process {
     ByteWriter w;
     w.put_vector(reference_);
     w.put(divisions_), w.put(static_cast<std::uint64_t>(timers_.size()));
-    for (const auto& [c, tr] : timers_) w.put(c), w.put(tr);
+    for (const auto& [c, tr] : timers_) w.put(c), put_timer(w, tr);
     return std::move(w.bytes());
   }
   void load(std::string_view in) override {
@@ -123,7 +126,7 @@ class CellCycle final : public Process {
     timers_.clear();
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
       const auto c = r.get<CellId>();
-      timers_[c] = r.get<Timer>();
+      timers_[c] = get_timer(r);
     }
   }
 
@@ -138,7 +141,7 @@ class CellCycle final : public Process {
     const int dim = e.config().box.dim;
     for (const auto& [c, tr] : timers_) {
       if (!e.cells[c].alive) continue;
-      in_phase[tr.phase] += 1.0;
+      in_phase[tr.cycle.phase] += 1.0;
       const double n = sce[c];
       lo = std::min(lo, n), hi = std::max(hi, n), sum += n;
       // Eq. 6: N elements of spacing r_eq fill the cell at packing density p_d.
@@ -158,9 +161,10 @@ class CellCycle final : public Process {
       const auto it = timers_.find(c);
       return it == timers_.end() ? nullptr : &it->second;
     };
-    o.add_cell_column("phase", [&](CellId c) { return timer(c) ? static_cast<double>(timer(c)->phase) : -1.0; });
-    o.add_cell_column("generation", [&](CellId c) { return timer(c) ? static_cast<double>(timer(c)->generation) : 0.0; });
-    o.add_cell_column("born", [&](CellId c) { return timer(c) ? timer(c)->born : 0.0; });
+    o.add_cell_column("phase", [&](CellId c) { return timer(c) ? static_cast<double>(timer(c)->cycle.phase) : -1.0; });
+    o.add_cell_column("generation",
+                      [&](CellId c) { return timer(c) ? static_cast<double>(timer(c)->cycle.generation) : 0.0; });
+    o.add_cell_column("born", [&](CellId c) { return timer(c) ? timer(c)->cycle.born : 0.0; });
     o.add_cell_column("division_axis_x", [&](CellId c) { return timer(c) ? timer(c)->axis.x : 0.0; });
     o.add_cell_column("division_axis_y", [&](CellId c) { return timer(c) ? timer(c)->axis.y : 0.0; });
     if (dim == 3) o.add_cell_column("division_axis_z", [&](CellId c) { return timer(c) ? timer(c)->axis.z : 0.0; });
@@ -168,51 +172,51 @@ class CellCycle final : public Process {
 
  private:
   struct Timer {
-    std::int32_t phase = 0;
-    std::uint32_t entries = 0;      // phases entered so far: the counter of the duration draws
-    double start = 0.0, duration = 0.0;
-    std::uint32_t insertions = 0;    // grow: elements to insert over the phase
-    std::uint32_t grown = 0;
-    ElementId first_nucleus = 0, second_nucleus = 0;  // mitosis: the spindle poles; the second goes to
-                                                      // the daughter (0: no spindle to drive)
-    Vec3 spindle_axis{};            // drawn at M1 start: the poles' axis while they coincide
-    CellId daughter = 0;            // cytokinesis: the cell split off
-    std::uint32_t unused0 = 0;      // explicit padding: a checkpoint holds the bytes of a Timer
-    double born = 0.0;              // start of the division that made the cell (founders: cycle start)
-    std::uint32_t generation = 0;
-    std::uint32_t unused1 = 0;
-    Vec3 axis{};                    // unit vector from the mother's nucleus to the daughter's
+    cell::CycleTimer cycle;
+    CellId daughter = 0;  // cytokinesis: the cell split off
+    Vec3 axis{};          // unit vector from the mother's nucleus to the daughter's
   };
-  static_assert(sizeof(Timer) == 120, "Timer has implicit padding (indeterminate bytes in checkpoints)");
 
-  static double grow_interval(const Timer& tr) { return tr.duration / std::max<std::uint32_t>(1, tr.insertions); }
+  // A timer in a checkpoint: its fields in a fixed order (that of the raw 120-byte struct earlier
+  // versions wrote, padding as zeros, so their checkpoints still resume).
+  static void put_timer(ByteWriter& w, const Timer& tr) {
+    const cell::CycleTimer& t = tr.cycle;
+    w.put(t.phase), w.put(t.entries), w.put(t.start), w.put(t.duration), w.put(t.insertions), w.put(t.grown);
+    w.put(t.first_nucleus), w.put(t.second_nucleus), w.put(t.spindle_axis), w.put(tr.daughter), w.put(std::uint32_t{0});
+    w.put(t.born), w.put(t.generation), w.put(std::uint32_t{0}), w.put(tr.axis);
+  }
+  static Timer get_timer(ByteReader& r) {
+    Timer tr;
+    cell::CycleTimer& t = tr.cycle;
+    t.phase = r.get<std::int32_t>(), t.entries = r.get<std::uint32_t>();
+    t.start = r.get<double>(), t.duration = r.get<double>();
+    t.insertions = r.get<std::uint32_t>(), t.grown = r.get<std::uint32_t>();
+    t.first_nucleus = r.get<ElementId>(), t.second_nucleus = r.get<ElementId>();
+    t.spindle_axis = r.get<Vec3>();
+    tr.daughter = r.get<CellId>();
+    r.get<std::uint32_t>();
+    t.born = r.get<double>(), t.generation = r.get<std::uint32_t>();
+    r.get<std::uint32_t>();
+    tr.axis = r.get<Vec3>();
+    return tr;
+  }
 
-  void enter(Simulation& sim, CellId c, int phase) {
+  void enter_next_phase(Simulation& sim, CellId c) {
     Engine& e = sim.engine();
     Timer& tr = timers_[c];
-    if (tr.second_nucleus != 0 && model_.phases[tr.phase].action == PhaseAction::Cytokinesis) {
-      for (Slot i = 0; i < e.elements.slots(); ++i)  // the spindle is gone
-        if (e.elements.id[i] == tr.first_nucleus || e.elements.id[i] == tr.second_nucleus)
-          e.set_external_force(i, Vec3{});
-      tr.first_nucleus = tr.second_nucleus = 0;
-    }
-    tr.phase = phase;
-    tr.start = e.time();
-    tr.duration = cell::draw_duration(model_.phases[phase],
-                                      {sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c});
-    ++tr.entries;
-    e.cells[c].phase = static_cast<std::int8_t>(phase);
-    switch (model_.phases[phase].action) {
+    const cell::PhaseEntry entry = cell::enter_next_phase(model_, tr.cycle, e.time(), sim.scenario().system.seed, c);
+    for (const ElementId pole : entry.released)  // the spindle is gone
+      if (pole != 0)
+        for (Slot i = 0; i < e.elements.slots(); ++i)
+          if (e.elements.id[i] == pole) e.set_external_force(i, Vec3{});
+    e.cells[c].phase = static_cast<std::int8_t>(tr.cycle.phase);
+    switch (entry.action) {
       case PhaseAction::Rest: break;
-      case PhaseAction::Grow: {
-        tr.grown = 0;
-        const auto now = static_cast<std::uint32_t>(sce_members(e.elements, {c}, false).at(c).size());
-        // double: as many as it has; type: up to twice the SCEs its type's cells began the cycle with.
-        const std::uint32_t target = to_type_ ? 2 * reference_[e.cells[c].type] : 2 * now;
-        tr.insertions = target > now ? target - now : 0;
+      case PhaseAction::Grow:
+        cell::start_growth(tr.cycle, static_cast<std::uint32_t>(sce_members(e.elements, {c}, false).at(c).size()),
+                           reference_[e.cells[c].type], settings_.to_type);
         break;
-      }
-      case PhaseAction::Mitosis: begin_mitosis(sim, c, tr); break;
+      case PhaseAction::Mitosis: begin_mitosis(sim, c, tr.cycle); break;
       case PhaseAction::Cytokinesis: divide(sim, c, tr); break;
     }
   }
@@ -224,7 +228,7 @@ class CellCycle final : public Process {
     Engine& e = sim.engine();
     const ElementStore& s = e.elements;
     const auto members = sce_members(s, due, false);
-    const auto shapes = centre_fraction_ < 1.0 ? cell::fit_shapes(s, e.cells.size(), e.config().box)
+    const auto shapes = settings_.growth_centre_fraction < 1.0 ? cell::fit_shapes(s, e.cells.size(), e.config().box)
                                                : std::vector<cell::Shape>{};
     for (CellId c : due) {
       Timer& tr = timers_.at(c);
@@ -232,20 +236,19 @@ class CellCycle final : public Process {
       for (Slot i : members.at(c))
         if (s.phi_state[i] != PhiState::Depolymerizing) pool.push_back(i);
       if (pool.empty()) continue;
-      if (centre_fraction_ < 1.0) {
+      if (settings_.growth_centre_fraction < 1.0) {
         const Slot nucleus = nucleus_of(s, c);
         const Vec3 centre = nucleus != kNoSlot ? s.position[nucleus] : shapes[c].centroid;
-        const auto keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(centre_fraction_ * static_cast<double>(pool.size()))));
+        const auto keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings_.growth_centre_fraction * static_cast<double>(pool.size()))));
         auto d2 = [&](Slot i) { return norm2(e.config().box.minimum_image(s.position[i] - centre)); };
         std::nth_element(pool.begin(), pool.begin() + (keep - 1), pool.end(),
                          [&](Slot a, Slot b) { return d2(a) < d2(b) || (d2(a) == d2(b) && s.id[a] < s.id[b]); });
         pool.resize(keep);
         std::sort(pool.begin(), pool.end(), [&](Slot a, Slot b) { return s.id[a] < s.id[b]; });
       }
-      const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Growth, e.step_index(), c});
-      const auto k = std::min(pool.size() - 1, static_cast<std::size_t>(u[0] * static_cast<double>(pool.size())));
-      e.insert_copy(pool[k], grow_interval(tr));
-      ++tr.grown;
+      e.insert_copy(pool[cell::growth_pick(sim.scenario().system.seed, e.step_index(), c, pool.size())],
+                    cell::copy_interval(tr.cycle));
+      ++tr.cycle.grown;
     }
   }
 
@@ -259,7 +262,7 @@ class CellCycle final : public Process {
   // The sum of a cell's nucleus forces is taken back evenly from its SCEs (from both daughters'
   // during M2), so these forces are internal: the cell's centroid is kept.
   void drive_nuclei(Simulation& sim) {
-    if (!sim.due_now(0.05)) return;
+    if (!sim.due_now(cell::kDriveInterval)) return;
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
     const Box& box = e.config().box;
@@ -268,7 +271,8 @@ class CellCycle final : public Process {
     std::vector<CellId> body(nc);
     std::iota(body.begin(), body.end(), CellId{0});
     for (const auto& [c, tr] : timers_)
-      if (tr.second_nucleus != 0 && model_.phases[tr.phase].action == PhaseAction::Cytokinesis) body[tr.daughter] = c;
+      if (tr.cycle.second_nucleus != 0 && model_.phases[tr.cycle.phase].action == PhaseAction::Cytokinesis)
+        body[tr.daughter] = c;
     std::vector<Vec3> sum(nc), anchor(nc);
     std::vector<std::uint32_t> count(nc, 0);
     std::vector<Slot> nucleus(nc, kNoSlot);
@@ -290,19 +294,19 @@ class CellCycle final : public Process {
       if (!e.cells[c].alive || count[c] == 0 || nucleus[c] == kNoSlot) continue;
       const Vec3 centroid = anchor[c] + (1.0 / count[c]) * sum[c];
       const potentials::ScaledParams& p = sim.scaled()[e.cells[c].type];
-      const PhaseAction act = model_.phases[tr.phase].action;
-      if (tr.second_nucleus != 0 && (act == PhaseAction::Mitosis || act == PhaseAction::Cytokinesis)) {
-        const auto a = poles.find(tr.first_nucleus), b = poles.find(tr.second_nucleus);
+      if (cell::spindle_drives(model_, tr.cycle)) {
+        const auto a = poles.find(tr.cycle.first_nucleus), b = poles.find(tr.cycle.second_nucleus);
         if (a == poles.end() || b == poles.end()) continue;
         const Slot na = a->second, nb = b->second;
         const auto [fa, fb] = cell::spindle_forces(box, centroid, {s.position[na], s.radius[na], s.phi[na]},
-                                                   {s.position[nb], s.radius[nb], s.phi[nb]}, tr.spindle_axis,
-                                                   spindle_, p.u0, p.r_eq);
+                                                   {s.position[nb], s.radius[nb], s.phi[nb]}, tr.cycle.spindle_axis,
+                                                   settings_.spindle_force, p.u0, p.r_eq);
         e.set_external_force(na, fa), e.set_external_force(nb, fb);
         total[c] += fa + fb;
-      } else if (centering_ > 0.0 && body[c] == c) {
+      } else if (settings_.centering_force > 0.0 && body[c] == c) {
         const Slot n = nucleus[c];
-        const Vec3 f = cell::centering_force(box, centroid, s.position[n], s.radius[n], centering_, p.u0, p.r_eq);
+        const Vec3 f = cell::centering_force(box, centroid, s.position[n], s.radius[n], settings_.centering_force, p.u0,
+                                             p.r_eq);
         e.set_external_force(n, f);
         total[c] += f;
       }
@@ -322,7 +326,7 @@ class CellCycle final : public Process {
 
   // M1: the nucleus drops to phi = 0 and a second one is inserted at its position; both ramp to
   // 1 over T_M1 and push apart; the SCEs swell to phi_s over T_M1.
-  void begin_mitosis(Simulation& sim, CellId c, Timer& tr) {
+  void begin_mitosis(Simulation& sim, CellId c, cell::CycleTimer& tr) {
     Engine& e = sim.engine();
     const Slot n = nucleus_of(e.elements, c);
     if (n == kNoSlot)
@@ -340,14 +344,9 @@ class CellCycle final : public Process {
     const Slot m = e.add_element(copy);
     e.elements.start_ramp(m, PhaseRamp, 1.0, e.time(), tr.duration);
     tr.first_nucleus = e.elements.id[n], tr.second_nucleus = e.elements.id[m];
-    // The spindle starts along the cell's long axis (Hertwig's rule; the shape carries the
-    // constraints of the surrounding tissue), a random direction for a round cell.
-    const auto g = rng::normals({sim.scenario().system.seed, rng::Stream::CellCycle, tr.entries, c},
-                                std::uint64_t{1} << 32);  // a sub-counter no duration redraw reaches
     const cell::Shape shape = cell::fit_shapes(e.elements, e.cells.size(), e.config().box)[c];
-    tr.spindle_axis = shape.elongation > 1.05 ? shape.major : Vec3{g[0], g[1], e.config().box.dim == 3 ? g[2] : 0.0};
-    tr.spindle_axis *= 1.0 / norm(tr.spindle_axis);
-    ramp_sces(e, c, swelling_, tr.duration);
+    tr.spindle_axis = cell::spindle_axis(shape, e.config().box.dim, sim.scenario().system.seed, tr, c);
+    ramp_sces(e, c, settings_.swelling, tr.duration);
   }
 
   // M2: every SCE goes with its nearer nucleus, pieces of a side cut off from the rest of it going
@@ -361,8 +360,8 @@ class CellCycle final : public Process {
     const Box& box = e.config().box;
     Slot b = kNoSlot;
     for (Slot i = 0; i < s.slots(); ++i)
-      if (s.alive(i) && s.id[i] == tr.second_nucleus) b = i;
-    const Slot a = nucleus_of(s, c, tr.second_nucleus);
+      if (s.alive(i) && s.id[i] == tr.cycle.second_nucleus) b = i;
+    const Slot a = nucleus_of(s, c, tr.cycle.second_nucleus);
     if (a == kNoSlot || b == kNoSlot) throw RuntimeError("cell_cycle: cell " + std::to_string(c) + " lost a nucleus in mitosis");
     const CellId d = e.cells.add(cell::daughter_of(e.cells[c]));
     const std::vector<Slot> sces = sce_members(s, {c}, false).at(c);
@@ -371,23 +370,18 @@ class CellCycle final : public Process {
       to_a.push_back(box.minimum_image(s.position[i] - s.position[a]));
       to_b.push_back(box.minimum_image(s.position[i] - s.position[b]));
     }
-    const double link = 1.5 * swelling_ * swelling_ * sim.scaled()[e.cells[c].type].r_eq;
-    const auto side = cell::split_mother(to_a, to_b, link, min_daughter_);
+    const double link = cell::division_link(settings_.swelling, sim.scaled()[e.cells[c].type].r_eq);
+    const auto side = cell::split_mother(to_a, to_b, link, settings_.min_daughter_fraction);
     e.move_to_cell(b, d);
     for (std::size_t k = 0; k < sces.size(); ++k)
       if (side[k]) e.move_to_cell(sces[k], d);
     const Vec3 ab = box.minimum_image(s.position[b] - s.position[a]);
     ++divisions_;
-    tr.born = e.time();
-    ++tr.generation;
     tr.axis = norm(ab) > 0 ? (1.0 / norm(ab)) * ab : Vec3{};
     tr.daughter = d;
-    Timer daughter = tr;
-    daughter.entries = 1;  // its draws: keyed by its own id
-    daughter.first_nucleus = daughter.second_nucleus = 0;  // the mother drives the spindle
-    timers_[d] = daughter;
-    ramp_sces(e, c, 1.0, tr.duration);
-    ramp_sces(e, d, 1.0, tr.duration);
+    timers_[d] = Timer{cell::divide(tr.cycle, e.time()), d, tr.axis};
+    ramp_sces(e, c, 1.0, tr.cycle.duration);
+    ramp_sces(e, d, 1.0, tr.cycle.duration);
   }
 
   // Ramps phi of the cell's SCEs (not those being removed) to `to` over `duration`.
@@ -399,10 +393,9 @@ class CellCycle final : public Process {
 
   static constexpr PhiState PhaseRamp = PhiState::Polymerizing;  // F_p1 (swelling, nucleus growth)
 
-  cell::CycleModel model_;
+  const CycleSettings settings_;
+  const cell::CycleModel& model_;
   std::vector<bool> types_;
-  double swelling_, centre_fraction_, spindle_, centering_, min_daughter_;
-  bool to_type_;
   std::vector<std::uint32_t> reference_;  // growth_target = type: SCEs per cell of each type at the cycle's start
   std::map<CellId, Timer> timers_;
   std::uint64_t divisions_ = 0;

@@ -11,4 +11,17 @@ ProcessInfo cell_cycle_process_info();
 // phases / actions / mean / sd / next and start. InputError naming the key otherwise.
 cell::CycleModel cell_cycle_model(const ProcessConfig& c);
 
+// A [processes.cell_cycle] table (validated, defaults filled), as the native process and fix
+// sem/cycle read it.
+struct CycleSettings {
+  cell::CycleModel model;
+  double swelling = 1.1;                // phi_s
+  double growth_centre_fraction = 1.0;
+  double spindle_force = 100.0;         // f_s (u0/r_eq)
+  double centering_force = 100.0;       // f_c (u0/r_eq)
+  double min_daughter_fraction = 0.4;
+  bool to_type = false;                 // growth_target = "type"
+};
+CycleSettings cell_cycle_settings(const ProcessConfig& c);
+
 }  // namespace sempp

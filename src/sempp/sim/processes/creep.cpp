@@ -19,11 +19,34 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-rheology::LoadRule rule_of(const std::string& name) {
-  if (name == "printed") return rheology::LoadRule::Printed;
-  if (name == "force") return rheology::LoadRule::Force;
-  return rheology::LoadRule::Plate;
+}  // namespace
+
+CreepSettings creep_settings(const ProcessConfig& c, int dimension) {
+  CreepSettings s;
+  const std::string axis = std::get<std::string>(c.at("axis")), rule = std::get<std::string>(c.at("rule"));
+  s.axis = axis[0] - 'x';
+  if (s.axis >= dimension)
+    throw InputError("processes.creep.axis: axis " + axis + " does not exist in " + std::to_string(dimension) + "D");
+  s.rule = rule == "printed" ? rheology::LoadRule::Printed
+           : rule == "force" ? rheology::LoadRule::Force
+                             : rheology::LoadRule::Plate;
+  auto number = [&](const char* key) { return std::get<double>(c.at(key)); };
+  if (s.rule == rheology::LoadRule::Force) {
+    if (!config_has(c, "force"))
+      throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
+    s.force = number("force");
+  }
+  s.stress = number("stress");
+  if (config_has(c, "layer")) s.layer = number("layer");
+  s.link = number("link");
+  s.loaded_stages = std::get<std::vector<std::string>>(c.at("loaded_stages"));
+  s.check_interval = number("check_interval");
+  s.min_piece = number("min_piece");
+  s.flow_ratio = number("flow_ratio");
+  return s;
 }
+
+namespace {
 
 bool contains(const std::vector<ElementId>& sorted, ElementId id) {
   return std::binary_search(sorted.begin(), sorted.end(), id);
@@ -32,25 +55,12 @@ bool contains(const std::vector<ElementId>& sorted, ElementId id) {
 class Creep final : public Process {
  public:
   Creep(const ProcessConfig& c, Simulation& sim)
-      : axis_(static_cast<int>(std::get<std::string>(c.at("axis"))[0] - 'x')),
-        rule_(rule_of(std::get<std::string>(c.at("rule")))),
-        stress_(config_number(c, "stress", 0.0)),
-        force_(config_number(c, "force", 0.0)),
-        loaded_stages_(std::get<std::vector<std::string>>(c.at("loaded_stages"))),
-        check_interval_(config_number(c, "check_interval", 0.1)),
-        min_piece_fraction_(config_number(c, "min_piece", 0.02)),
-        flow_ratio_(config_number(c, "flow_ratio", 0.1)) {
+      : settings_(creep_settings(c, sim.scenario().system.dimension)) {
     const Scenario& sc = sim.scenario();
-    const potentials::ScaledParams& p = sim.scaled().front();
-    r_eq_ = p.r_eq;
-    layer_ = config_number(c, "layer", r_eq_);
-    link_ = radius_per_type(sim, config_number(c, "link", 1.5), "processes.creep.link").front();
-    if (axis_ >= sc.system.dimension)
-      throw InputError("processes.creep.axis: axis " + std::get<std::string>(c.at("axis")) + " does not exist in " +
-                       std::to_string(sc.system.dimension) + "D");
-    if (rule_ == rheology::LoadRule::Force && !config_has(c, "force"))
-      throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
-    for (const std::string& name : loaded_stages_) {
+    r_eq_ = sim.scaled().front().r_eq;
+    layer_ = settings_.layer.value_or(r_eq_);
+    link_ = radius_per_type(sim, settings_.link, "processes.creep.link").front();
+    for (const std::string& name : settings_.loaded_stages) {
       const auto st = std::find_if(sc.stages.begin(), sc.stages.end(), [&](const StageDef& s) { return s.name == name; });
       if (st == sc.stages.end() || std::find(st->processes.begin(), st->processes.end(), "creep") == st->processes.end())
         throw InputError("processes.creep.loaded_stages: no stage named \"" + name + "\" runs the creep process");
@@ -61,7 +71,7 @@ class Creep final : public Process {
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
     if (!tagged_) {
-      rheology::Layers layers = rheology::select_layers(s, axis_, layer_);
+      rheology::Layers layers = rheology::select_layers(s, settings_.axis, layer_);
       if (layers.top.empty() || layers.bottom.empty())
         throw InputError("processes.creep.layer: no elements in the top or bottom layer (thickness " +
                          format_double(layer_) + " m); the cell is thinner than two layers");
@@ -74,12 +84,15 @@ class Creep final : public Process {
     for (Slot i : bottom) s.flags[i] |= flag::kFrozen;
     for (Slot i : top) s.flags[i] |= flag::kPlate;
     const StageDef& st = sim.scenario().stages[sim.stage()];
-    const bool loaded = std::find(loaded_stages_.begin(), loaded_stages_.end(), st.name) != loaded_stages_.end();
-    area_ = rheology::projected_area(s, top, axis_);
-    load_ = loaded ? rheology::load_per_element(rule_, stress_, area_, top.size(), r_eq_, force_) : 0.0;
-    stress_now_ = loaded && rule_ != rheology::LoadRule::Force ? stress_ : 0.0;
+    const auto& loaded_stages = settings_.loaded_stages;
+    const bool loaded = std::find(loaded_stages.begin(), loaded_stages.end(), st.name) != loaded_stages.end();
+    area_ = rheology::projected_area(s, top, settings_.axis);
+    load_ = loaded ? rheology::load_per_element(settings_.rule, settings_.stress, area_, top.size(), r_eq_,
+                                                settings_.force)
+                   : 0.0;
+    stress_now_ = loaded && settings_.rule != rheology::LoadRule::Force ? settings_.stress : 0.0;
     Vec3 f{};
-    f[axis_] = load_;  // away from the bottom layer: tension
+    f[settings_.axis] = load_;  // away from the bottom layer: tension
     for (Slot i : top) e.set_external_force(i, f);
     if (loaded && std::isnan(h0_)) h0_ = height(s);
     loaded_ = loaded;
@@ -88,14 +101,15 @@ class Creep final : public Process {
 
   void step(Simulation& sim) override {
     const bool last = sim.stage_step() == sim.stage_steps(sim.stage());
-    if (ruptured_ || !(sim.due_now(check_interval_) || last)) return;
+    if (ruptured_ || !(sim.due_now(settings_.check_interval) || last)) return;
     Engine& e = sim.engine();
     const ElementStore& s = e.elements;
     if (loaded_) {
       samples_.push_back({e.time(), height(s)});
       if (last) report_flow(sim);
     }
-    const auto min_piece = std::max<std::size_t>(2, static_cast<std::size_t>(min_piece_fraction_ * static_cast<double>(s.live())));
+    const auto min_piece =
+        std::max<std::size_t>(2, static_cast<std::size_t>(settings_.min_piece * static_cast<double>(s.live())));
     const rheology::Connectivity c =
         rheology::connectivity(s, e.current_neighbor_list(), e.config().box, link_, min_piece);
     pieces_ = c.pieces;
@@ -122,7 +136,7 @@ class Creep final : public Process {
     };
     const double first = (at(t0 + span) - samples_.front().height) / span;
     const double last = (samples_.back().height - at(t1 - span)) / span;
-    if (first > 0.0 && last > flow_ratio_ * first) {
+    if (first > 0.0 && last > settings_.flow_ratio * first) {
       flowing_ = true;
       char msg[200];
       std::snprintf(msg, sizeof msg,
@@ -135,8 +149,8 @@ class Creep final : public Process {
 
   void observe(const Simulation& sim, Observation& o) const override {
     const ElementStore& s = sim.engine().elements;
-    const double top = tagged_ ? rheology::mean_coordinate(s, slots_of(s, top_), axis_) : kNaN;
-    const double bottom = tagged_ ? rheology::mean_coordinate(s, slots_of(s, bottom_), axis_) : kNaN;
+    const double top = tagged_ ? rheology::mean_coordinate(s, slots_of(s, top_), settings_.axis) : kNaN;
+    const double bottom = tagged_ ? rheology::mean_coordinate(s, slots_of(s, bottom_), settings_.axis) : kNaN;
     const double h = top - bottom;
     o.add_system("strain", !ruptured_ && !std::isnan(h0_) ? (h - h0_) / h0_ : kNaN);
     o.add_system("height", h);
@@ -181,15 +195,12 @@ class Creep final : public Process {
   }
 
   double height(const ElementStore& s) const {
-    return rheology::mean_coordinate(s, slots_of(s, top_), axis_) - rheology::mean_coordinate(s, slots_of(s, bottom_), axis_);
+    return rheology::mean_coordinate(s, slots_of(s, top_), settings_.axis) -
+           rheology::mean_coordinate(s, slots_of(s, bottom_), settings_.axis);
   }
 
   // Settings.
-  int axis_;
-  rheology::LoadRule rule_;
-  double stress_, force_;
-  std::vector<std::string> loaded_stages_;
-  double check_interval_, min_piece_fraction_, flow_ratio_;
+  const CreepSettings settings_;
   double r_eq_ = 0.0, layer_ = 0.0, link_ = 0.0;
   // State.
   bool tagged_ = false, ruptured_ = false;

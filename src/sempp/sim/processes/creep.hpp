@@ -5,10 +5,32 @@
 // plate (flag::kPlate: each element with the mean force f^ plus its load share), loaded with the
 // stress `stress` in the `loaded_stages` and unloaded otherwise. Observables: strain (from the
 // height when the load is first applied), height, layer positions, stress, load, rupture.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sempp/rheology/plates.hpp"
 #include "sempp/sim/process.hpp"
 
 namespace sempp {
 
 ProcessInfo creep_process_info();
+
+// A [processes.creep] table (validated, defaults filled) of a scenario of `dimension`, as the native
+// process and fix sem/plate read it. InputError naming the key for an axis the dimension lacks or
+// rule = "force" without `force`.
+struct CreepSettings {
+  int axis = 2;                         // 0, 1, 2: x, y, z
+  rheology::LoadRule rule = rheology::LoadRule::Plate;
+  double stress = 0.0;                  // sigma (Pa)
+  double force = 0.0;                   // N per top-layer element (rule = "force")
+  std::optional<double> layer;          // m; default r_eq
+  double link = 1.5;                    // r_eq
+  std::vector<std::string> loaded_stages;
+  double check_interval = 0.1;          // s
+  double min_piece = 0.02;
+  double flow_ratio = 0.1;
+};
+CreepSettings creep_settings(const ProcessConfig& c, int dimension);
 
 }  // namespace sempp
