@@ -3,7 +3,7 @@ add_library(sempp
   sempp/core/error.cpp
   sempp/core/element_store.cpp
   sempp/potentials/potentials.cpp
-  sempp/forces/pair_table.cpp
+  sempp/potentials/pair_table.cpp
   sempp/forces/forces.cpp
   sempp/forces/stability.cpp
   sempp/neighbors/cell_grid.cpp

@@ -18,6 +18,12 @@ add_test(NAME reference_tables_are_fresh
          COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/reference_forces.py --check
                  ${CMAKE_CURRENT_SOURCE_DIR}/potentials)
 set_tests_properties(reference_tables_are_fresh PROPERTIES LABELS unit)
+# No clone of >= 50 tokens in the production code (a rule copied between executors fails here).
+add_test(NAME duplicates COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check-duplicates)
+set_tests_properties(duplicates PROPERTIES LABELS unit)
+# Includes follow the layers of docs/architecture.md, and that line is the tree's.
+add_test(NAME layers COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check-layers)
+set_tests_properties(layers PROPERTIES LABELS unit)
 sempp_test(test_neighbors neighbors/test_neighbor_lists.cpp)
 sempp_test(test_engine unit/test_engine.cpp)
 sempp_test(test_relaxation unit/test_relaxation.cpp)

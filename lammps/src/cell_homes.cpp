@@ -16,6 +16,15 @@
 
 namespace sempp::lammps {
 
+void declare_cell_fix(LAMMPS_NS::Fix& fix, int values) {
+  fix.force_reneighbor = 1;
+  fix.next_reneighbor = -1;
+  fix.vector_flag = 1;
+  fix.size_vector = values;
+  fix.global_freq = 1;
+  fix.extvector = 0;
+}
+
 using namespace LAMMPS_NS;
 
 namespace {

@@ -17,12 +17,27 @@
 #include <string>
 #include <vector>
 
+#include "fix.h"
 #include "lammps.h"
 #include "lmptype.h"
+#include "sempp/core/box.hpp"
+#include "sempp/core/vec.hpp"
 
 namespace sempp::lammps {
 
 inline int home_of(int cell, int ranks) { return cell % ranks; }
+
+// What a fix that changes cells' atoms declares to LAMMPS: it forces reneighboring at the steps it
+// sets in next_reneighbor (none yet), and it has a global vector of `values` intensive entries.
+void declare_cell_fix(LAMMPS_NS::Fix& fix, int values);
+
+// The homes' geometry is on unwrapped coordinates (CellAtom::x): no minimum images.
+inline Box unwrapped_box(int dim) {
+  Box b;
+  b.dim = dim;
+  return b;
+}
+inline Vec3 vec(const double* x) { return {x[0], x[1], x[2]}; }
 
 // Why a fix that changes cells' atoms cannot run, or "" when it can: the LAMMPS domain must be
 // `dim`-D, atoms need molecule ids (a cell is a molecule), atom types at most the scenario's

@@ -21,8 +21,6 @@ class FixSemBd : public LAMMPS_NS::Fix {
   void init() override;
   void final_integrate() override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemBd(lmp, narg, arg); }
-
  private:
   [[noreturn]] void fail(const std::string& message);
 

@@ -77,14 +77,6 @@ struct Drive {
   double f[2][3];     // on nuclei tag[0], tag[1] (tag 0: none)
 };
 
-Vec3 vec(const double* x) { return {x[0], x[1], x[2]}; }
-
-// Geometry on unwrapped coordinates: no minimum images.
-Box open_box(int dim) {
-  Box b;
-  b.dim = dim;
-  return b;
-}
 void put(double* x, const Vec3& v) { x[0] = v.x, x[1] = v.y, x[2] = v.z; }
 
 }  // namespace
@@ -105,14 +97,7 @@ FixSemCycle::FixSemCycle(LAMMPS* host, int narg, char** arg) : Fix(host, narg, a
   } catch (const std::exception& e) {
     fail(e.what());
   }
-  MPI_Comm_size(world, &nprocs_);
-  MPI_Comm_rank(world, &me_);
-  force_reneighbor = 1;
-  next_reneighbor = -1;
-  vector_flag = 1;
-  size_vector = 3 + static_cast<int>(settings_.model.phases.size());
-  global_freq = 1;
-  extvector = 0;
+  declare_cell_fix(*this, 3 + static_cast<int>(settings_.model.phases.size()));
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   for (int i = 0; i < atom->nmax; ++i) drive_[i][0] = drive_[i][1] = drive_[i][2] = 0.0;
@@ -153,6 +138,8 @@ void FixSemCycle::init() {
 
 // t of the step being taken (LAMMPS counts steps from 1, the native clock from 0).
 double FixSemCycle::now() const { return static_cast<double>(update->ntimestep - 1) * update->dt; }
+
+int FixSemCycle::home(int cell) const { return home_of(cell, comm->nprocs); }
 
 int FixSemCycle::body(int cell) const {
   const auto it = body_of_.find(cell);
@@ -217,7 +204,7 @@ void FixSemCycle::pre_exchange() {
 // One event step: growth insertions due and phases ending, as the native process's step.
 void FixSemCycle::process_events(double t) {
   bind_columns();
-  const Box box = open_box(dim_);
+  const Box box = unwrapped_box(dim_);
   // 1. The homes' due cells; every rank sends the atoms of those cells to their homes.
   std::vector<int> due_here;
   for (const auto& [c, tr] : timers_)
@@ -319,7 +306,7 @@ void FixSemCycle::process_events(double t) {
     const int daughter = ++max_cell_;
     daughter_of[d.mother] = daughter;
     body_of_[daughter] = d.mother;
-    if (home(daughter) == me_) timers_[daughter] = d.timer;
+    if (home(daughter) == comm->me) timers_[daughter] = d.timer;
   }
   divisions_ += static_cast<double>(all_divisions.size());
   std::map<std::int64_t, int> move_to;
@@ -342,7 +329,7 @@ void FixSemCycle::process_events(double t) {
     const int first = insert_atoms(lmp, atoms, t, max_tag_, "fix sem/cycle");
     const std::int64_t first_tag = max_tag_ - static_cast<std::int64_t>(atoms.size()) + 1;
     for (std::size_t k = 0; k < atoms.size(); ++k)
-      if (atoms[k].radius > 0.0 && home(atoms[k].cell) == me_)
+      if (atoms[k].radius > 0.0 && home(atoms[k].cell) == comm->me)
         timers_.at(atoms[k].cell).second_nucleus = static_cast<ElementId>(first_tag + static_cast<std::int64_t>(k));
     bind_columns();  // the columns may have grown
     for (int i = first; i < atom->nlocal; ++i) drive_[i][0] = drive_[i][1] = drive_[i][2] = 0.0;
@@ -383,9 +370,9 @@ void FixSemCycle::post_force(int) {
 // a dividing pair) and its nuclei at the body's home, forces back to the ranks holding its atoms.
 void FixSemCycle::refresh_drive() {
   bind_columns();
-  const Box box = open_box(dim_);
+  const Box box = unwrapped_box(dim_);
   std::map<int, BodySum> sums;
-  std::vector<std::vector<BodyNucleus>> nuclei_out(nprocs_);
+  std::vector<std::vector<BodyNucleus>> nuclei_out(comm->nprocs);
   for (int i = 0; i < atom->nlocal; ++i) {
     const int c = static_cast<int>(atom->molecule[i]) - 1, b = body(c);
     double x[3];
@@ -398,7 +385,7 @@ void FixSemCycle::refresh_drive() {
     ++s.count;
     for (int a = 0; a < 3; ++a) s.x[a] += x[a];
   }
-  std::vector<std::vector<BodySum>> sums_out(nprocs_);
+  std::vector<std::vector<BodySum>> sums_out(comm->nprocs);
   for (const auto& [b, s] : sums) sums_out[home(b)].push_back(s);
   const auto got_sums = send_to_ranks(world, sums_out);
   const auto got_nuclei = send_to_ranks(world, nuclei_out);
@@ -417,7 +404,7 @@ void FixSemCycle::refresh_drive() {
     Gathered& g = bodies[r.value.body];
     g.nuclei.push_back(r.value), g.ranks.insert(r.from);
   }
-  std::vector<std::vector<Drive>> replies(nprocs_);
+  std::vector<std::vector<Drive>> replies(comm->nprocs);
   for (auto& [b, g] : bodies) {
     const auto it = timers_.find(b);
     if (it == timers_.end()) continue;

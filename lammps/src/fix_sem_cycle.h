@@ -49,8 +49,6 @@ class FixSemCycle : public LAMMPS_NS::Fix {
   int pack_exchange(int, double*) override;
   int unpack_exchange(int, double*) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemCycle(lmp, narg, arg); }
-
   double swelling() const { return settings_.swelling; }  // phi_s: pair_style sem's reach covers it
 
   // One cell's cycle, on its home rank (phase -1: it begins at the next event step); the spindle
@@ -61,7 +59,7 @@ class FixSemCycle : public LAMMPS_NS::Fix {
   [[noreturn]] void fail(const std::string& message);
   void bind_columns();
   double now() const;
-  int home(int cell) const { return cell % nprocs_; }  // home_of (cell_homes.hpp)
+  int home(int cell) const;  // the cell's home rank
   int body(int cell) const;
   void start_cycle();
   void process_events(double t);
@@ -73,7 +71,7 @@ class FixSemCycle : public LAMMPS_NS::Fix {
   std::vector<potentials::ScaledParams> scaled_;   // per atom type - 1
   std::vector<std::uint32_t> reference_;  // per atom type - 1: SCEs of the type's first cell at the start
   std::uint64_t seed_ = 1;
-  int dim_ = 3, nprocs_ = 1, me_ = 0;
+  int dim_ = 3;
 
   std::map<int, Timer> timers_;  // cell id -> timer, for the cells this rank is home to
   std::map<int, int> body_of_;   // daughter -> mother while the pair is in cytokinesis (every rank)

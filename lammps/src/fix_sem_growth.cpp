@@ -9,8 +9,7 @@
 #include "atom.h"
 #include "error.h"
 #include "exchange.hpp"
-#include "sempp/cell/remodeling.hpp"
-#include "sempp/integrate/rng.hpp"
+#include "sempp/cell/growth.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "update.h"
 
@@ -32,12 +31,7 @@ FixSemGrowth::FixSemGrowth(LAMMPS* host, int narg, char** arg) : Fix(host, narg,
     fail(e.what());
   }
   if (growth_.duration <= 0.0) fail("processes.growth.duration: expected > 0 s (or a stage of FILE running growth)");
-  force_reneighbor = 1;
-  next_reneighbor = -1;
-  vector_flag = 1;
-  size_vector = 2;
-  global_freq = 1;
-  extvector = 0;
+  declare_cell_fix(*this, 2);
 }
 
 void FixSemGrowth::fail(const std::string& message) { error->all(FLERR, std::string("fix sem/growth: ") + message); }
@@ -102,8 +96,7 @@ void FixSemGrowth::grow(double t) {
       it = growing_.erase(it);
       continue;
     }
-    const auto u = rng::uniforms({seed_, rng::Stream::Growth, step, static_cast<std::uint64_t>(c)});
-    const CellAtom& parent = *sces[cell::pick(sces.size(), u[0])];
+    const CellAtom& parent = *sces[cell::growth_pick(seed_, step, static_cast<std::uint64_t>(c), sces.size())];
     copies.push_back({c, parent.type, parent.mask, {parent.x[0], parent.x[1], parent.x[2]}, 0.0, ramp_});
     if (atoms + 1 >= target) it = growing_.erase(it);
     else ++it;

@@ -28,8 +28,6 @@ class FixSemGrowth : public LAMMPS_NS::Fix {
   void pre_exchange() override;
   double compute_vector(int) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemGrowth(lmp, narg, arg); }
-
  private:
   [[noreturn]] void fail(const std::string& message);
   void grow(double t);

@@ -34,10 +34,6 @@ class FixSemJuxtacrine : public LAMMPS_NS::Fix {
   double memory_usage() override;
   void grow_arrays(int) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
-    return new FixSemJuxtacrine(lmp, narg, arg);
-  }
-
   const std::vector<signaling::Species>& species() const { return species_; }  // by cell id
 
  private:

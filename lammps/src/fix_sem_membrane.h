@@ -32,10 +32,6 @@ class FixSemMembrane : public LAMMPS_NS::Fix {
   int pack_exchange(int, double*) override;
   int unpack_exchange(int, double*) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
-    return new FixSemMembrane(lmp, narg, arg);
-  }
-
  private:
   [[noreturn]] void fail(const std::string& message);
   void detect();

@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "exchange.hpp"
@@ -29,15 +30,6 @@ struct CellSums {
   cell::ShapeSums sums;
 };
 
-Vec3 vec(const double* x) { return {x[0], x[1], x[2]}; }
-
-// Geometry on unwrapped coordinates: no minimum images.
-Box open_box(int dim) {
-  Box b;
-  b.dim = dim;
-  return b;
-}
-
 }  // namespace
 
 FixSemMigration::FixSemMigration(LAMMPS* host, int narg, char** arg) : Fix(host, narg, arg) {
@@ -52,14 +44,7 @@ FixSemMigration::FixSemMigration(LAMMPS* host, int narg, char** arg) : Fix(host,
   } catch (const std::exception& e) {
     fail(e.what());
   }
-  MPI_Comm_size(world, &nprocs_);
-  MPI_Comm_rank(world, &me_);
-  force_reneighbor = 1;
-  next_reneighbor = -1;
-  vector_flag = 1;
-  size_vector = 5;
-  global_freq = 1;
-  extvector = 0;
+  declare_cell_fix(*this, 5);
 }
 
 void FixSemMigration::fail(const std::string& message) {
@@ -101,7 +86,7 @@ void FixSemMigration::setup(int) {
 // The shapes of the migrating cells on their homes, from the partial sums of the ranks holding
 // their SCEs.
 std::map<int, cell::Shape> FixSemMigration::home_shapes() {
-  const Box box = open_box(dim_);
+  const Box box = unwrapped_box(dim_);
   const double* radius = real_column(atom, "radius");
   std::map<int, cell::ShapeSums> mine;
   for (int i = 0; i < atom->nlocal; ++i) {
@@ -111,8 +96,8 @@ std::map<int, cell::Shape> FixSemMigration::home_shapes() {
     domain->unmap(atom->x[i], atom->image[i], x);
     mine[c].add(box, vec(x));
   }
-  std::vector<std::vector<CellSums>> outbox(nprocs_);
-  for (const auto& [c, sums] : mine) outbox[home_of(c, nprocs_)].push_back({c, sums});
+  std::vector<std::vector<CellSums>> outbox(comm->nprocs);
+  for (const auto& [c, sums] : mine) outbox[home_of(c, comm->nprocs)].push_back({c, sums});
   std::map<int, cell::ShapeSums> merged;  // in rank order: the same sums for the same decomposition
   for (const auto& r : send_to_ranks(world, outbox))
     if (tracks_.count(r.value.cell)) merged[r.value.cell].merge(box, r.value.sums);
@@ -151,7 +136,7 @@ void FixSemMigration::pre_exchange() {
 // Event of every migrating cell (the native migration process's step): at the home, the centroid
 // of all its SCEs, the polar distances of the steady ones, one pick at each end.
 void FixSemMigration::migrate(double t) {
-  const Box box = open_box(dim_);
+  const Box box = unwrapped_box(dim_);
   const auto members = gather_at_homes(lmp, [&](int i) { return migrates(i); });
   std::vector<NewAtom> copies;
   std::vector<Removal> removals;

@@ -43,10 +43,6 @@ class FixSemMigration : public LAMMPS_NS::Fix {
   void pre_exchange() override;
   double compute_vector(int) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
-    return new FixSemMigration(lmp, narg, arg);
-  }
-
  private:
   // A migrating cell, on its home rank.
   struct Track {
@@ -67,7 +63,7 @@ class FixSemMigration : public LAMMPS_NS::Fix {
   PolaritySettings polarity_;
   MigrationSettings migration_;
   std::uint64_t seed_ = 1;
-  int dim_ = 3, nprocs_ = 1, me_ = 0;
+  int dim_ = 3;
 
   std::map<int, Track> tracks_;  // cell id -> track, for the cells this rank is home to
   bool started_ = false;

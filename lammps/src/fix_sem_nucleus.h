@@ -26,8 +26,6 @@ class FixSemNucleus : public LAMMPS_NS::Fix {
   void pre_exchange() override;
   double compute_scalar() override { return made_; }
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemNucleus(lmp, narg, arg); }
-
  private:
   [[noreturn]] void fail(const std::string& message);
   void make_nuclei(double t);

@@ -27,8 +27,6 @@ class FixSemPlate : public LAMMPS_NS::Fix {
   void final_integrate() override;
   double compute_vector(int) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemPlate(lmp, narg, arg); }
-
  private:
   [[noreturn]] void fail(const std::string& message);
 

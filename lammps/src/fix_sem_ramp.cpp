@@ -82,10 +82,10 @@ void FixSemRamp::end_of_step() {
   MPI_Allreduce(&removed_here_, &removed, 1, MPI_INT, MPI_SUM, world);
   if (removed == 0) return;
   // ids are noise keys: kept. Quietly: delete_atoms would report every removal.
-  FILE *screen = lmp->screen, *logfile = lmp->logfile;
+  FILE *to_screen = lmp->screen, *to_log = lmp->logfile;
   lmp->screen = lmp->logfile = nullptr;
   input->one(std::string("delete_atoms group ") + kRemovedGroup + " compress no");
-  lmp->screen = screen, lmp->logfile = logfile;
+  lmp->screen = to_screen, lmp->logfile = to_log;
   next_reneighbor = update->ntimestep + 1;
 }
 

@@ -24,8 +24,6 @@ class FixSemRamp : public LAMMPS_NS::Fix {
   int pack_forward_comm(int n, int* list, double* buf, int pbc_flag, int* pbc) override;
   void unpack_forward_comm(int n, int first, double* buf) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemRamp(lmp, narg, arg); }
-
  private:
   [[noreturn]] void fail(const std::string& message);
   double* dvector(const char* name);

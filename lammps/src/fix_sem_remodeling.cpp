@@ -40,12 +40,7 @@ FixSemRemodeling::FixSemRemodeling(LAMMPS* host, int narg, char** arg) : Fix(hos
   } catch (const std::exception& e) {
     fail(e.what());
   }
-  force_reneighbor = 1;
-  next_reneighbor = -1;
-  vector_flag = 1;
-  size_vector = 2;
-  global_freq = 1;
-  extvector = 0;
+  declare_cell_fix(*this, 2);
   peratom_flag = 1;
   size_peratom_cols = 2;
   peratom_freq = 1;

@@ -45,10 +45,6 @@ class FixSemRemodeling : public LAMMPS_NS::Fix {
   int pack_exchange(int, double*) override;
   int unpack_exchange(int, double*) override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
-    return new FixSemRemodeling(lmp, narg, arg);
-  }
-
  private:
   [[noreturn]] void fail(const std::string& message);
   void remodel(double t);

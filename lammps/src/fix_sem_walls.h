@@ -22,8 +22,6 @@ class FixSemWalls : public LAMMPS_NS::Fix {
   void post_force(int) override;
   double compute_scalar() override;
 
-  static LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) { return new FixSemWalls(lmp, narg, arg); }
-
  private:
   [[noreturn]] void fail(const std::string& message);
 

@@ -16,7 +16,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "property_columns.hpp"
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 #include "sempp/forces/short_kernel.hpp"
 #include "sempp/forces/simd.hpp"
 #include "sempp/io/scenario_file.hpp"

@@ -2,7 +2,7 @@
 // pair_style sem FILE: the SEM++ pair laws (F_m, F_p1, F_p2, nucleus; Eqs. 7-15) of the sempp
 // scenario FILE, evaluated by the native engine's own functions: rows of steady phi = 1 SCEs
 // kLanes neighbours at a time with the native kernel's law (forces/short_kernel.hpp), every other
-// pair, and all pairs on energy/virial steps, through forces/pair_resolve.hpp.
+// pair, and all pairs on energy/virial steps, through potentials/pair_resolve.hpp.
 //
 //   pair_style sem tissue.toml
 //   pair_coeff * *
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "pair.h"
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 #include "sempp/forces/short_kernel.hpp"
 
 namespace sempp::lammps {
@@ -36,8 +36,6 @@ class PairSem : public LAMMPS_NS::Pair {
   void coeff(int narg, char** arg) override;
   void init_style() override;
   double init_one(int i, int j) override;
-
-  static LAMMPS_NS::Pair* create(LAMMPS_NS::LAMMPS* lmp) { return new PairSem(lmp); }
 
  private:
   void allocate();

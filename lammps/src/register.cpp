@@ -18,19 +18,31 @@
 
 namespace sempp::lammps {
 
+namespace {
+// The creators LAMMPS's style maps hold.
+template <class F>
+LAMMPS_NS::Fix* make_fix(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
+  return new F(lmp, narg, arg);
+}
+template <class P>
+LAMMPS_NS::Pair* make_pair(LAMMPS_NS::LAMMPS* lmp) {
+  return new P(lmp);
+}
+}  // namespace
+
 void register_styles(LAMMPS_NS::LAMMPS* lmp) {
-  (*lmp->force->pair_map)["sem"] = &PairSem::create;
-  (*lmp->modify->fix_map)["sem/bd"] = &FixSemBd::create;
-  (*lmp->modify->fix_map)["sem/ramp"] = &FixSemRamp::create;
-  (*lmp->modify->fix_map)["sem/cycle"] = &FixSemCycle::create;
-  (*lmp->modify->fix_map)["sem/plate"] = &FixSemPlate::create;
-  (*lmp->modify->fix_map)["sem/membrane"] = &FixSemMembrane::create;
-  (*lmp->modify->fix_map)["sem/juxtacrine"] = &FixSemJuxtacrine::create;
-  (*lmp->modify->fix_map)["sem/walls"] = &FixSemWalls::create;
-  (*lmp->modify->fix_map)["sem/migration"] = &FixSemMigration::create;
-  (*lmp->modify->fix_map)["sem/remodeling"] = &FixSemRemodeling::create;
-  (*lmp->modify->fix_map)["sem/growth"] = &FixSemGrowth::create;
-  (*lmp->modify->fix_map)["sem/nucleus"] = &FixSemNucleus::create;
+  (*lmp->force->pair_map)["sem"] = &make_pair<PairSem>;
+  (*lmp->modify->fix_map)["sem/bd"] = &make_fix<FixSemBd>;
+  (*lmp->modify->fix_map)["sem/ramp"] = &make_fix<FixSemRamp>;
+  (*lmp->modify->fix_map)["sem/cycle"] = &make_fix<FixSemCycle>;
+  (*lmp->modify->fix_map)["sem/plate"] = &make_fix<FixSemPlate>;
+  (*lmp->modify->fix_map)["sem/membrane"] = &make_fix<FixSemMembrane>;
+  (*lmp->modify->fix_map)["sem/juxtacrine"] = &make_fix<FixSemJuxtacrine>;
+  (*lmp->modify->fix_map)["sem/walls"] = &make_fix<FixSemWalls>;
+  (*lmp->modify->fix_map)["sem/migration"] = &make_fix<FixSemMigration>;
+  (*lmp->modify->fix_map)["sem/remodeling"] = &make_fix<FixSemRemodeling>;
+  (*lmp->modify->fix_map)["sem/growth"] = &make_fix<FixSemGrowth>;
+  (*lmp->modify->fix_map)["sem/nucleus"] = &make_fix<FixSemNucleus>;
 }
 
 }  // namespace sempp::lammps

@@ -31,7 +31,7 @@
 #include "fix_sem_juxtacrine.h"
 #include "register.h"
 #include "sempp/core/error.hpp"
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 #include "sempp/io/checkpoint.hpp"
 #include "sempp/io/files.hpp"
 #include "sempp/io/lammps_data.hpp"

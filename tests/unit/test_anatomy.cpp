@@ -12,7 +12,7 @@
 #include "../support/random_system.hpp"
 #include "sempp/cell/anatomy.hpp"
 #include "sempp/core/error.hpp"
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/sim/simulation.hpp"
 

@@ -13,7 +13,7 @@
 #include "../support/cells.hpp"
 #include "../support/random_system.hpp"
 #include "sempp/core/error.hpp"
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 #include "sempp/forces/simd.hpp"
 #include "sempp/integrate/rng.hpp"
 

@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "../support/cells.hpp"
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 
 using namespace sempp;
 

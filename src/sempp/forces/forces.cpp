@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 #include "sempp/forces/short_kernel.hpp"
 
 namespace sempp {
@@ -17,21 +17,25 @@ Vec3 separation(const Box& box, const Vec3& a, const Vec3& b) {
   return box.minimum_image(d);
 }
 
-// The generic loop over the short lists: out[i] = own(i) + sum over i's row of pair(i, j, d, r^2)
-// with d = y_i - y_j, for every live SCE i (zero for other slots). Each element sums its own row
-// in list order, so the result does not depend on the thread count.
-template <int D, class T, class Pair, class Own>
-void sum_rows(const ElementStore& s, const neighbors::VerletList& list, const Box& box, std::vector<T>& out, Pair pair,
-              Own own) {
+// The one loop over the rows: out[i] = row(i) for every live SCE i, zero for the other slots, in
+// parallel (each row is computed by one thread alone, so out does not depend on the thread count).
+template <class T, class Row>
+void for_each_sce_row(const ElementStore& s, std::vector<T>& out, Row row) {
   const std::size_t n = s.slots();
   out.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t ii = 0; ii < n; ++ii) {
     const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
-      out[i] = T{};
-      continue;
-    }
+    out[i] = s.alive(i) && s.kind[i] == ElementKind::Sce ? row(i) : T{};
+  }
+}
+
+// The generic sum over the short lists: out[i] = own(i) + sum over i's row of pair(i, j, d, r^2)
+// with d = y_i - y_j, for every live SCE i. Each element sums its own row in list order.
+template <int D, class T, class Pair, class Own>
+void sum_rows(const ElementStore& s, const neighbors::VerletList& list, const Box& box, std::vector<T>& out, Pair pair,
+              Own own) {
+  for_each_sce_row(s, out, [&](Slot i) {
     T sum = own(i);
     const Slot* row = list.row(i);
     for (std::uint32_t k = 0; k < list.row_size(i); ++k) {
@@ -39,8 +43,8 @@ void sum_rows(const ElementStore& s, const neighbors::VerletList& list, const Bo
       const Vec3 d = separation<D>(box, s.position[i], s.position[j]);
       sum += pair(i, j, d, norm2(d));
     }
-    out[i] = sum;
-  }
+    return sum;
+  });
 }
 
 // The long (nucleus) pairs in list order: f(a, b, d, r^2), d = y_a - y_b.
@@ -84,18 +88,11 @@ void short_forces_fast(const ElementStore& s, const neighbors::VerletList& list,
   ShortKernelInput in{rec, &laws, {0, 0, 0}, {0, 0, 0}};
   for (int a = 0; a < D; ++a)
     if (box.periodic(a)) in.L[a] = box.length(a), in.inv_L[a] = 1.0 / box.length(a);
-  force.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t ii = 0; ii < n; ++ii) {
-    const Slot i = static_cast<Slot>(ii);
-    if (!s.alive(i) || s.kind[i] != ElementKind::Sce) {
-      force[i] = Vec3{};
-      continue;
-    }
+  for_each_sce_row(s, force, [&](Slot i) {
     const Vec3 f = mixed[i] ? short_row_force_simd<D, kOneType, false>(in, list, i)
                             : short_row_force_simd<D, kOneType, true>(in, list, i);
-    force[i] = f + wall_force(ff, s.position[i]);
-  }
+    return f + wall_force(ff, s.position[i]);
+  });
 }
 
 template <int D>

@@ -10,7 +10,7 @@
 
 #include "sempp/core/box.hpp"
 #include "sempp/core/element_store.hpp"
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 #include "sempp/forces/simd.hpp"
 #include "sempp/neighbors/verlet_list.hpp"
 

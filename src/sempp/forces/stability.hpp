@@ -14,7 +14,7 @@
 // conservative) counterpart for a given state.
 #include <vector>
 
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 
 namespace sempp {
 

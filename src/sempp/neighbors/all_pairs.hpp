@@ -7,7 +7,7 @@
 
 #include "sempp/core/box.hpp"
 #include "sempp/core/element_store.hpp"
-#include "sempp/forces/pair_resolve.hpp"
+#include "sempp/potentials/pair_resolve.hpp"
 
 namespace sempp::neighbors {
 

@@ -21,7 +21,7 @@
 
 #include "sempp/core/box.hpp"
 #include "sempp/core/element_store.hpp"
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 #include "sempp/neighbors/cell_grid.hpp"
 
 namespace sempp::neighbors {

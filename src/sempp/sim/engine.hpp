@@ -13,7 +13,7 @@
 #include "sempp/core/cell_table.hpp"
 #include "sempp/core/element_store.hpp"
 #include "sempp/forces/forces.hpp"
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 #include "sempp/forces/wall.hpp"
 #include "sempp/integrate/brownian.hpp"
 #include "sempp/neighbors/verlet_list.hpp"

@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "sempp/core/error.hpp"
-#include "sempp/integrate/rng.hpp"
+#include "sempp/cell/growth.hpp"
 #include "sempp/sim/simulation.hpp"
 
 namespace sempp {
@@ -46,9 +46,7 @@ class Growth final : public Process {
       const auto& slots = members[c];
       ++cells_[c].events;
       if (slots.empty()) continue;
-      const auto u = rng::uniforms({sim.scenario().system.seed, rng::Stream::Growth, e.step_index(), c});
-      const auto k = std::min(slots.size() - 1, static_cast<std::size_t>(u[0] * static_cast<double>(slots.size())));
-      e.insert_copy(slots[k], ramp_);
+      e.insert_copy(slots[cell::growth_pick(sim.scenario().system.seed, e.step_index(), c, slots.size())], ramp_);
     }
   }
 

@@ -41,6 +41,8 @@ struct EventClock {
   bool due(double t, std::uint32_t events_done, double interval) const {
     return started && t >= start + (events_done + 1) * interval - 1e-9 * interval;
   }
+  void save(ByteWriter& w) const { w.put(start), w.put(started); }
+  void load(ByteReader& r) { start = r.get<double>(), started = r.get<bool>(); }
 };
 
 // Coupled polymerization / depolymerization: a copy of `front` at its position (phi 0 -> 1, F_p1)
@@ -117,7 +119,8 @@ class Migration final : public Process {
 
   std::string save() const override {
     ByteWriter w;
-    w.put(clock_.start), w.put(clock_.started), w.put(static_cast<std::uint64_t>(cells_.size()));
+    clock_.save(w);
+    w.put(static_cast<std::uint64_t>(cells_.size()));
     for (const auto& [c, tr] : cells_) {  // field by field: the struct's padding is indeterminate
       w.put(c), w.put(tr.events), w.put(std::uint32_t{0});  // (the 4 bytes of padding earlier versions wrote)
       w.put(tr.origin), w.put(tr.last), w.put(tr.path), w.put(tr.predicted);
@@ -126,7 +129,7 @@ class Migration final : public Process {
   }
   void load(std::string_view in) override {
     ByteReader r(in, "migration state");
-    clock_.start = r.get<double>(), clock_.started = r.get<bool>();
+    clock_.load(r);
     cells_.clear();
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
       const auto c = r.get<CellId>();
@@ -277,13 +280,14 @@ class Remodeling final : public Process {
 
   std::string save() const override {
     ByteWriter w;
-    w.put(clock_.start), w.put(clock_.started), w.put(static_cast<std::uint64_t>(events_.size()));
+    clock_.save(w);
+    w.put(static_cast<std::uint64_t>(events_.size()));
     for (const auto& [c, n] : events_) w.put(c), w.put(n);
     return std::move(w.bytes());
   }
   void load(std::string_view in) override {
     ByteReader r(in, "remodeling state");
-    clock_.start = r.get<double>(), clock_.started = r.get<bool>();
+    clock_.load(r);
     events_.clear();
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
       const auto c = r.get<CellId>();

@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "sempp/core/element_store.hpp"
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 
 namespace sempp {
 

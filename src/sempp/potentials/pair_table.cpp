@@ -1,4 +1,4 @@
-#include "sempp/forces/pair_table.hpp"
+#include "sempp/potentials/pair_table.hpp"
 
 #include <algorithm>
 #include <cmath>
