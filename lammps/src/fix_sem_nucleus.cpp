@@ -23,10 +23,7 @@ FixSemNucleus::FixSemNucleus(LAMMPS* host, int narg, char** arg) : Fix(host, nar
   if (igroup != 0) fail("use the group all (cells are molecules of any group)");
   try {  // LAMMPS has no exceptions: every sempp error becomes a LAMMPS error here
     const Scenario sc = io::load_scenario(arg[3]).scenario;
-    const ProcessConfig& c = sc.processes.at("nucleus");  // defaults where FILE has no table
-    fraction_ = config_number(c, "volume_fraction", 0.1);
-    ramp_ = config_number(c, "ramp", 100.0);
-    radius_ = config_number(c, "radius", 0.0);
+    settings_ = nucleus_settings(sc.processes.at("nucleus"));  // defaults where FILE has no table
     for (const auto& p : scaled_parameters(sc)) r_eq_.push_back(p.r_eq);
     dim_ = sc.system.dimension;
   } catch (const std::exception& e) {
@@ -76,9 +73,10 @@ void FixSemNucleus::make_nuclei(double t) {
     std::vector<Vec3> positions;
     for (const CellAtom& a : atoms) positions.push_back({a.x[0], a.x[1], a.x[2]});
     const CellAtom& first = atoms.front();
-    const cell::NucleusPlan plan = cell::plan_nucleus(positions, open, fraction_, radius_, r_eq_[first.type - 1]);
+    const cell::NucleusPlan plan = cell::plan_nucleus(positions, open, settings_.volume_fraction, settings_.radius,
+                                                        r_eq_[first.type - 1]);
     for (const std::size_t k : plan.removed) removals.push_back({atoms[k].tag, 0.0});
-    nuclei.push_back({c, first.type, first.mask, {plan.centre.x, plan.centre.y, plan.centre.z}, plan.radius, ramp_});
+    nuclei.push_back({c, first.type, first.mask, {plan.centre.x, plan.centre.y, plan.centre.z}, plan.radius, settings_.ramp});
   }
   made_ = static_cast<double>(apply_coupled_events(lmp, nuclei, removals, t, max_tag_, "fix sem/nucleus"));
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fix.h"
+#include "sempp/sim/processes/anatomy.hpp"
 
 namespace sempp::lammps {
 
@@ -30,7 +31,7 @@ class FixSemNucleus : public LAMMPS_NS::Fix {
   [[noreturn]] void fail(const std::string& message);
   void make_nuclei(double t);
 
-  double fraction_ = 0.1, ramp_ = 100.0, radius_ = 0.0;  // f, T_p (s), R_nuc if given (m)
+  NucleusSettings settings_;
   std::vector<double> r_eq_;                               // per cell type (m)
   int dim_ = 3;
   bool done_ = false;

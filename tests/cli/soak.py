@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Soak test (issue #11, docs/hardening.md): a 2D colony killed and resumed for half an hour.
+"""Soak test (docs/hardening.md): a 2D colony killed and resumed for half an hour.
 
 scenarios/colony_2d.toml (one cell proliferating into a colony; the proliferation stage lengthened
 so that it never ends) runs on one thread for SEMPP_SOAK_MINUTES of wall time, writing a checkpoint

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Numerical guards through `sempp check` and `sempp run` (issue #11, docs/hardening.md): a huge
+"""Numerical guards through `sempp check` and `sempp run` (docs/hardening.md): a huge
 time step refused with its numbers, a large one warned, the step-displacement guard stopping a run
 with a final frame, a NaN in a crafted checkpoint rejected, coincident fully polymerized elements
 warned while growth insertions at a parent's position are not.

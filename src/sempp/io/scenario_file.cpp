@@ -9,6 +9,7 @@
 #include "sempp/core/error.hpp"
 #include "sempp/io/ensemble.hpp"
 #include "sempp/io/units.hpp"
+#include "sempp/potentials/pair_table.hpp"
 #include "sempp/sim/process.hpp"
 #include "sempp/sim/schema.hpp"
 
@@ -373,7 +374,8 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
   // cell types, in alphabetical order of their names (TOML tables are unordered)
   toml::table* types = R["cell_types"].as_table();
   if (!types || types->empty()) r.fail("cell_types", "at least one cell type [cell_types.NAME] is required");
-  if (types->size() > 15) r.fail("cell_types", "at most 15 cell types are supported");
+  if (types->size() > static_cast<std::size_t>(PairTable::kMaxTypes))
+    r.fail("cell_types", "at most " + std::to_string(PairTable::kMaxTypes) + " cell types are supported");
   for (auto&& [k, node] : *types) {
     toml::table& t = *node.as_table();
     CellTypeDef ct;

@@ -1,5 +1,7 @@
 #include "sempp/sim/process.hpp"
 
+#include "sempp/core/error.hpp"
+
 #include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/processes/cell_cycle.hpp"
 #include "sempp/sim/processes/creep.hpp"
@@ -32,21 +34,33 @@ const ProcessInfo* find_process(const std::string& name) {
   return nullptr;
 }
 
-bool config_has(const ProcessConfig& c, const std::string& key) { return c.count(key) > 0; }
-
-double config_number(const ProcessConfig& c, const std::string& key, double fallback) {
-  auto it = c.find(key);
-  if (it == c.end()) return fallback;
-  if (const auto* d = std::get_if<double>(&it->second)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
-  return fallback;
+ProcessConfig with_defaults(const ProcessInfo& info, ProcessConfig c) {
+  for (const KeySpec& k : info.keys)
+    if (k.default_value && !c.count(k.path)) c.emplace(k.path, *k.default_value);
+  return c;
 }
 
-std::int64_t config_integer(const ProcessConfig& c, const std::string& key, std::int64_t fallback) {
-  auto it = c.find(key);
-  if (it == c.end()) return fallback;
+bool config_has(const ProcessConfig& c, const std::string& key) { return c.count(key) > 0; }
+
+std::optional<double> config_optional(const ProcessConfig& c, const std::string& key) {
+  const auto it = c.find(key);
+  if (it == c.end()) return std::nullopt;
+  if (const auto* d = std::get_if<double>(&it->second)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
+  throw RuntimeError("process key " + key + " is not a number");
+}
+
+double config_number(const ProcessConfig& c, const std::string& key) {
+  const std::optional<double> v = config_optional(c, key);
+  if (!v) throw RuntimeError("process key " + key + " is missing (its table was not filled with its defaults)");
+  return *v;
+}
+
+std::int64_t config_integer(const ProcessConfig& c, const std::string& key) {
+  const auto it = c.find(key);
+  if (it == c.end()) throw RuntimeError("process key " + key + " is missing (its table was not filled with its defaults)");
   if (const auto* i = std::get_if<std::int64_t>(&it->second)) return *i;
-  return fallback;
+  throw RuntimeError("process key " + key + " is not an integer");
 }
 
 }  // namespace sempp

@@ -2,7 +2,9 @@
 // Cell processes: small modules with one interface, registered by name. A stage lists the
 // processes that run during it; each process has its own table [processes.NAME] in the scenario,
 // declared by its keys here, so adding a process is one module plus one registry line.
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -42,9 +44,17 @@ struct ProcessInfo {
 const std::vector<ProcessInfo>& process_registry();
 const ProcessInfo* find_process(const std::string& name);
 
-// Typed access to a validated ProcessConfig (the schema guarantees kinds and defaults).
-double config_number(const ProcessConfig& c, const std::string& key, double fallback);
-std::int64_t config_integer(const ProcessConfig& c, const std::string& key, std::int64_t fallback);
+// `c` with every key of `info` it lacks set to the key's declared default; keys declared without a
+// default stay absent. The scenario reader fills defaults the same way; Simulation applies this to
+// every process's table (also to a Scenario built in code).
+ProcessConfig with_defaults(const ProcessInfo& info, ProcessConfig c);
+
+// Typed access to a validated ProcessConfig with its defaults (the schema guarantees kinds). A key
+// declared with a default is always there: config_number and config_integer throw RuntimeError
+// naming the key when it is not. A key declared without one may be absent: config_optional.
+double config_number(const ProcessConfig& c, const std::string& key);
+std::optional<double> config_optional(const ProcessConfig& c, const std::string& key);
+std::int64_t config_integer(const ProcessConfig& c, const std::string& key);
 bool config_has(const ProcessConfig& c, const std::string& key);
 
 }  // namespace sempp

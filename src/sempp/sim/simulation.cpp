@@ -117,7 +117,8 @@ Simulation::Simulation(Scenario scenario, std::string_view initial_state) : scen
     const ProcessInfo* info = find_process(name);
     if (!info) throw InputError("unknown process \"" + name + "\"");
     const auto it = scenario_.processes.find(name);
-    processes_.push_back(info->make(it == scenario_.processes.end() ? ProcessConfig{} : it->second, *this));
+    processes_.push_back(
+        info->make(with_defaults(*info, it == scenario_.processes.end() ? ProcessConfig{} : it->second), *this));
   }
 }
 

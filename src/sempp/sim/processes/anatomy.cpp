@@ -30,30 +30,34 @@ cell::MembraneParams membrane_params(const ProcessConfig& c, const Scenario& sc,
                                      const std::vector<potentials::ScaledParams>& scaled) {
   cell::MembraneParams p;
   const bool two_d = sc.system.dimension == 2;
-  const double r = config_number(c, two_d ? "radius_2d" : "radius_3d", 0.0);
+  const double r = config_number(c, two_d ? "radius_2d" : "radius_3d");
   p.radius = radius_per_type(sc, scaled, r, two_d ? "processes.membrane.radius_2d" : "processes.membrane.radius_3d");
   p.normal_radius =
-      radius_per_type(sc, scaled, config_number(c, "normal_radius_3d", 2.0), "processes.membrane.normal_radius_3d");
+      radius_per_type(sc, scaled, config_number(c, "normal_radius_3d"), "processes.membrane.normal_radius_3d");
   for (const auto& t : scaled) {
     p.r_eq.push_back(t.r_eq);
     p.bulk_density.push_back(cell::bulk_density_3d(t.r_eq));
   }
-  p.beta_threshold = config_number(c, "beta_threshold", 0.0) * std::numbers::pi / 180.0;
-  p.n_int_threshold = static_cast<int>(config_integer(c, "n_int_threshold", 0));
-  p.n_ext_threshold = static_cast<int>(config_integer(c, "n_ext_threshold", 0));
+  p.beta_threshold = config_number(c, "beta_threshold") * std::numbers::pi / 180.0;
+  p.n_int_threshold = static_cast<int>(config_integer(c, "n_int_threshold"));
+  p.n_ext_threshold = static_cast<int>(config_integer(c, "n_ext_threshold"));
   return p;
+}
+
+NucleusSettings nucleus_settings(const ProcessConfig& c) {
+  return {config_number(c, "volume_fraction"), config_number(c, "ramp"), config_optional(c, "radius").value_or(0.0)};
 }
 
 PolaritySettings polarity_settings(const ProcessConfig& c, int dimension) {
   PolaritySettings s;
-  s.interval = config_number(c, "interval", 0.0);
+  s.interval = config_number(c, "interval");
   s.imposed = std::get<std::string>(c.at("mode")) == "imposed";
   const auto& d = std::get<std::vector<double>>(c.at("direction"));
   for (std::size_t a = 0; a < d.size() && a < 3; ++a) s.direction[static_cast<int>(a)] = d[a];
   if (dimension == 2) s.direction.z = 0.0;
   require(norm(s.direction) > 0.0, "processes.polarity.direction", "a non-zero vector", 0.0);
   s.direction *= 1.0 / norm(s.direction);
-  s.rotational_diffusion = config_number(c, "rotational_diffusion", 0.0);
+  s.rotational_diffusion = config_number(c, "rotational_diffusion");
   const auto it = c.find("in_plane");
   s.in_plane = it != c.end() && std::get<bool>(it->second);
   if (s.in_plane) {
@@ -80,7 +84,7 @@ namespace {
 class Membrane final : public Process {
  public:
   Membrane(const ProcessConfig& c, Simulation& sim)
-      : interval_(config_number(c, "interval", 0.0)), params_(membrane_params(c, sim.scenario(), sim.scaled())) {}
+      : interval_(config_number(c, "interval")), params_(membrane_params(c, sim.scenario(), sim.scaled())) {}
   void step(Simulation& sim) override {
     if (!sim.due_now(interval_)) return;
     Engine& e = sim.engine();
@@ -109,8 +113,8 @@ class Membrane final : public Process {
 class Density final : public Process {
  public:
   Density(const ProcessConfig& c, Simulation& sim)
-      : interval_(config_number(c, "interval", 0.0)),
-        radius_(radius_per_type(sim, config_number(c, "radius", 0.0), "processes.density.radius")) {}
+      : interval_(config_number(c, "interval")),
+        radius_(radius_per_type(sim, config_number(c, "radius"), "processes.density.radius")) {}
   void step(Simulation& sim) override {
     if (!sim.due_now(interval_)) return;
     Engine& e = sim.engine();
@@ -180,8 +184,7 @@ class Polarity final : public Process {
 class Nucleus final : public Process {
  public:
   Nucleus(const ProcessConfig& c, Simulation&)
-      : fraction_(config_number(c, "volume_fraction", 0.1)), ramp_(config_number(c, "ramp", 100.0)),
-        radius_(config_number(c, "radius", 0.0)) {}
+      : settings_(nucleus_settings(c)) {}
 
   void begin_stage(Simulation& sim) override {
     if (done_) return;
@@ -200,7 +203,8 @@ class Nucleus final : public Process {
       const int type = e.cells[c].type;
       std::vector<Vec3> positions;
       for (Slot i : slots[c]) positions.push_back(s.position[i]);
-      const cell::NucleusPlan plan = cell::plan_nucleus(positions, box, fraction_, radius_, sim.scaled()[type].r_eq);
+      const cell::NucleusPlan plan = cell::plan_nucleus(positions, box, settings_.volume_fraction, settings_.radius,
+                                                        sim.scaled()[type].r_eq);
       for (std::size_t k : plan.removed) e.remove_now(slots[c][k]);
       ElementInit init;
       init.position = plan.centre;
@@ -210,7 +214,7 @@ class Nucleus final : public Process {
       init.drag = sim.scenario().types[type].nucleus_drag * sim.scaled()[type].eta;
       init.phi = 0.0;
       const Slot n = e.add_element(init);
-      e.elements.start_ramp(n, PhiState::Polymerizing, 1.0, e.time(), ramp_);
+      e.elements.start_ramp(n, PhiState::Polymerizing, 1.0, e.time(), settings_.ramp);
     }
   }
 
@@ -227,7 +231,7 @@ class Nucleus final : public Process {
   }
 
  private:
-  double fraction_, ramp_, radius_;
+  const NucleusSettings settings_;
   bool done_ = false;
 };
 

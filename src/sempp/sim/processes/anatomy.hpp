@@ -30,6 +30,15 @@ struct PolaritySettings {
 };
 PolaritySettings polarity_settings(const ProcessConfig& c, int dimension);
 
+// A [processes.nucleus] table (validated, defaults filled), as the nucleus process and fix
+// sem/nucleus read it: cell::plan_nucleus's fraction and radius (0: from the cell's size), the ramp.
+struct NucleusSettings {
+  double volume_fraction = 0.0;  // f
+  double ramp = 0.0;             // T_p (s)
+  double radius = 0.0;           // R_nuc (m); 0 when not given
+};
+NucleusSettings nucleus_settings(const ProcessConfig& c);
+
 // One evaluation of a cell's polarity from its previous one and its fitted shape (Sec. 2.2.2):
 // imposed, the direction (at the first evaluation) turned by rotational diffusion over dt (s) with
 // the normals of `noise`; else the shape's major axis oriented like the previous polarity.

@@ -62,12 +62,11 @@ CycleSettings cell_cycle_settings(const ProcessConfig& c) {
   CycleSettings s;
   s.model = cell_cycle_model(c);
   if (s.model.phases.size() > 127) throw InputError("processes.cell_cycle.phases: at most 127 phases");
-  auto number = [&](const char* key) { return std::get<double>(c.at(key)); };
-  s.swelling = number("swelling");
-  s.growth_centre_fraction = number("growth_centre_fraction");
-  s.spindle_force = number("spindle_force");
-  s.centering_force = number("centering_force");
-  s.min_daughter_fraction = number("min_daughter_fraction");
+  s.swelling = config_number(c, "swelling");
+  s.growth_centre_fraction = config_number(c, "growth_centre_fraction");
+  s.spindle_force = config_number(c, "spindle_force");
+  s.centering_force = config_number(c, "centering_force");
+  s.min_daughter_fraction = config_number(c, "min_daughter_fraction");
   s.to_type = std::get<std::string>(c.at("growth_target")) == "type";
   return s;
 }

@@ -12,14 +12,14 @@ ProcessInfo cell_cycle_process_info();
 cell::CycleModel cell_cycle_model(const ProcessConfig& c);
 
 // A [processes.cell_cycle] table (validated, defaults filled), as the native process and fix
-// sem/cycle read it.
+// sem/cycle read it. The defaults are the keys' (cell_cycle_process_info), none here.
 struct CycleSettings {
   cell::CycleModel model;
-  double swelling = 1.1;                // phi_s
-  double growth_centre_fraction = 1.0;
-  double spindle_force = 100.0;         // f_s (u0/r_eq)
-  double centering_force = 100.0;       // f_c (u0/r_eq)
-  double min_daughter_fraction = 0.4;
+  double swelling = 0.0;                // phi_s
+  double growth_centre_fraction = 0.0;
+  double spindle_force = 0.0;           // f_s (u0/r_eq)
+  double centering_force = 0.0;         // f_c (u0/r_eq)
+  double min_daughter_fraction = 0.0;
   bool to_type = false;                 // growth_target = "type"
 };
 CycleSettings cell_cycle_settings(const ProcessConfig& c);

@@ -30,19 +30,18 @@ CreepSettings creep_settings(const ProcessConfig& c, int dimension) {
   s.rule = rule == "printed" ? rheology::LoadRule::Printed
            : rule == "force" ? rheology::LoadRule::Force
                              : rheology::LoadRule::Plate;
-  auto number = [&](const char* key) { return std::get<double>(c.at(key)); };
   if (s.rule == rheology::LoadRule::Force) {
-    if (!config_has(c, "force"))
-      throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
-    s.force = number("force");
+    const auto force = config_optional(c, "force");
+    if (!force) throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
+    s.force = *force;
   }
-  s.stress = number("stress");
-  if (config_has(c, "layer")) s.layer = number("layer");
-  s.link = number("link");
+  s.stress = config_number(c, "stress");
+  s.layer = config_optional(c, "layer");
+  s.link = config_number(c, "link");
   s.loaded_stages = std::get<std::vector<std::string>>(c.at("loaded_stages"));
-  s.check_interval = number("check_interval");
-  s.min_piece = number("min_piece");
-  s.flow_ratio = number("flow_ratio");
+  s.check_interval = config_number(c, "check_interval");
+  s.min_piece = config_number(c, "min_piece");
+  s.flow_ratio = config_number(c, "flow_ratio");
   return s;
 }
 

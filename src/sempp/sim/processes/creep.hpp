@@ -18,18 +18,18 @@ ProcessInfo creep_process_info();
 
 // A [processes.creep] table (validated, defaults filled) of a scenario of `dimension`, as the native
 // process and fix sem/plate read it. InputError naming the key for an axis the dimension lacks or
-// rule = "force" without `force`.
+// rule = "force" without `force`. The defaults are the keys' (creep_process_info), none here.
 struct CreepSettings {
-  int axis = 2;                         // 0, 1, 2: x, y, z
+  int axis = 0;                         // 0, 1, 2: x, y, z
   rheology::LoadRule rule = rheology::LoadRule::Plate;
   double stress = 0.0;                  // sigma (Pa)
   double force = 0.0;                   // N per top-layer element (rule = "force")
-  std::optional<double> layer;          // m; default r_eq
-  double link = 1.5;                    // r_eq
+  std::optional<double> layer;          // m; not given: r_eq
+  double link = 0.0;                    // r_eq
   std::vector<std::string> loaded_stages;
-  double check_interval = 0.1;          // s
-  double min_piece = 0.02;
-  double flow_ratio = 0.1;
+  double check_interval = 0.0;          // s
+  double min_piece = 0.0;
+  double flow_ratio = 0.0;
 };
 CreepSettings creep_settings(const ProcessConfig& c, int dimension);
 

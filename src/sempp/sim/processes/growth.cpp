@@ -98,15 +98,16 @@ class Growth final : public Process {
 
 GrowthSettings growth_settings(const ProcessConfig& c, const Scenario& sc) {
   GrowthSettings s;
-  s.duration = config_number(c, "duration", 0.0);
-  if (s.duration <= 0.0)
-    for (const StageDef& st : sc.stages)
-      if (std::find(st.processes.begin(), st.processes.end(), "growth") != st.processes.end()) {
-        s.duration = st.duration;
-        break;
-      }
-  if (config_has(c, "ramp")) s.ramp = config_number(c, "ramp", 0.0);
-  if (config_has(c, "target")) s.target = static_cast<std::uint32_t>(config_integer(c, "target", 1));
+  if (const auto duration = config_optional(c, "duration")) {
+    s.duration = *duration;
+  } else {  // the first stage running growth's
+    const auto st = std::find_if(sc.stages.begin(), sc.stages.end(), [](const StageDef& d) {
+      return std::find(d.processes.begin(), d.processes.end(), "growth") != d.processes.end();
+    });
+    if (st != sc.stages.end()) s.duration = st->duration;
+  }
+  s.ramp = config_optional(c, "ramp");
+  if (config_has(c, "target")) s.target = static_cast<std::uint32_t>(config_integer(c, "target"));
   return s;
 }
 

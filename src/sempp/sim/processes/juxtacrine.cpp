@@ -26,7 +26,7 @@ signaling::JuxtacrineParams kinetics(const ProcessConfig& c) {
   for (auto [key, field] : {std::pair{"ka", &p.ka}, {"kd", &p.kd}, {"ki", &p.ki}, {"da", &p.da}, {"df", &p.df},
                             {"C1", &p.c1}, {"C2", &p.c2}, {"m", &p.m}, {"C3", &p.c3}, {"C4", &p.c4}, {"C5", &p.c5},
                             {"n", &p.n}})
-    *field = config_number(c, key, *field);
+    *field = config_number(c, key);
   return p;
 }
 
@@ -36,10 +36,10 @@ JuxtacrineSettings juxtacrine_settings(const ProcessConfig& c, const Scenario& s
                                        const std::vector<potentials::ScaledParams>& scaled) {
   JuxtacrineSettings s;
   s.kinetics = kinetics(c);
-  s.noise = config_number(c, "initial_noise", 0.0);
-  s.dt = config_number(c, "dt", 6.0);
-  s.time_scale = config_number(c, "time_scale", 1.0);
-  s.contact_radius = radius_per_type(sc, scaled, config_number(c, "contact_radius", 1.5), "processes.juxtacrine.contact_radius");
+  s.noise = config_number(c, "initial_noise");
+  s.dt = config_number(c, "dt");
+  s.time_scale = config_number(c, "time_scale");
+  s.contact_radius = radius_per_type(sc, scaled, config_number(c, "contact_radius"), "processes.juxtacrine.contact_radius");
   s.normalisation = std::get<std::string>(c.at("normalisation")) == "membrane" ? signaling::Normalisation::Membrane
                                                                                : signaling::Normalisation::Contacts;
   const auto& x0 = std::get<std::vector<double>>(c.at("initial"));

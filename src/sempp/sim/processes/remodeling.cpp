@@ -57,9 +57,9 @@ void coupled_event(Engine& e, Slot front, Slot rear, double ramp) {
 
 MigrationSettings migration_settings(const ProcessConfig& c, const Scenario& sc) {
   MigrationSettings s;
-  s.ramp = config_number(c, "ramp", 1.0);
-  s.interval = config_has(c, "interval") ? config_number(c, "interval", 1.0) : s.ramp;
-  s.pi_p = config_number(c, "pi_p", 1.0), s.pi_dp = config_number(c, "pi_dp", 1.0);
+  s.ramp = config_number(c, "ramp");
+  s.interval = config_optional(c, "interval").value_or(s.ramp);
+  s.pi_p = config_number(c, "pi_p"), s.pi_dp = config_number(c, "pi_dp");
   s.types = acting_types(c, sc, "migration");
   require(s.interval > 0.0, "processes.migration.interval", "> 0 s", s.interval);
   return s;
@@ -213,8 +213,8 @@ Strategy strategy(const ProcessConfig& c) {
 
 RemodelingSettings remodeling_settings(const ProcessConfig& c, const Scenario& sc) {
   RemodelingSettings s;
-  s.ramp = config_number(c, "ramp", 1.0);
-  s.interval = config_has(c, "interval") ? config_number(c, "interval", 1.0) : s.ramp;
+  s.ramp = config_number(c, "ramp");
+  s.interval = config_optional(c, "interval").value_or(s.ramp);
   const Strategy st = strategy(c);
   using M = RemodelingSettings::Metric;
   using W = RemodelingSettings::Where;
@@ -305,7 +305,7 @@ class Remodeling final : public Process {
 
 class CellPair final : public Process {
  public:
-  CellPair(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval", 0.1)) {
+  CellPair(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval")) {
     const auto& ids = std::get<std::vector<double>>(c.at("cells"));
     require(ids.size() == 2 && ids[0] != ids[1], "processes.cell_pair.cells", "two different cell ids",
             static_cast<double>(ids.size()));
@@ -313,7 +313,7 @@ class CellPair final : public Process {
     const std::size_t n = sim.engine().cells.size();
     require(a_ < n && b_ < n, "processes.cell_pair.cells", "ids of existing cells (< " + std::to_string(n) + ")",
             std::max(ids[0], ids[1]));
-    contact_ = config_number(c, "contact", 1.5) * sim.scaled()[sim.engine().cells[a_].type].r_eq;
+    contact_ = config_number(c, "contact") * sim.scaled()[sim.engine().cells[a_].type].r_eq;
   }
 
   void step(Simulation& sim) override {
