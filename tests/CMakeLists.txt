@@ -100,7 +100,7 @@ target_link_libraries(test_remodeling PRIVATE sempp_io)
 target_compile_definitions(test_remodeling PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Cell cycle: the cycle as data, divisions, colonies against a branching process.
 # ColonySize.* (four seeded colony runs, a statistical acceptance check) runs with the validation label.
-sempp_test(test_cell_cycle unit/test_cell_cycle.cpp SCENARIO "Division.*:Colony.CycleTimes*" VALIDATION "ColonySize.*")
+sempp_test(test_cell_cycle unit/test_cell_cycle.cpp SCENARIO "Division.ProliferationIn3D*:Division.ColonyIn2D*:Colony.CycleTimes*" VALIDATION "ColonySize.*")
 target_link_libraries(test_cell_cycle PRIVATE sempp_io)
 target_compile_definitions(test_cell_cycle PRIVATE SEMPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Juxtacrine signaling: kinetics, contact weights, intensity, the one-element ensembles of Fig. 17.

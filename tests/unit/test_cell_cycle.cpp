@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -15,6 +17,7 @@
 
 #include "../support/scenario_run.hpp"
 #include "sempp/cell/cycle.hpp"
+#include "sempp/cell/growth.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
@@ -114,6 +117,134 @@ TEST(DrawDuration, TruncatedNormalMomentsAndKeys) {
   EXPECT_EQ(cell::draw_duration(p, key), cell::draw_duration(p, key));
   EXPECT_NE(cell::draw_duration(p, key), cell::draw_duration(p, {5, rng::Stream::CellCycle, 3, 8}));
   EXPECT_EQ(cell::draw_duration({"Y", cell::PhaseAction::Rest, 3.5, 0.0, 0}, key), 3.5);
+}
+
+// ---------------------------------------------------------------- the cycle's rules (both executors)
+
+TEST(CycleRules, PhaseEntryFollowsTheModelDrawsKeyedDurationsAndReleasesTheSpindle) {
+  const cell::CycleModel m = standard();
+  cell::CycleTimer tr;  // not begun: the start phase comes first
+  const std::uint64_t seed = 9, c = 4;
+  std::vector<int> phases;
+  for (int k = 0; k < 6; ++k) {
+    const double t = 10.0 * k;
+    const cell::PhaseEntry entry = cell::enter_next_phase(m, tr, t, seed, c);
+    phases.push_back(tr.phase);
+    EXPECT_EQ(entry.action, m.phases[tr.phase].action);
+    EXPECT_EQ(tr.entries, static_cast<std::uint32_t>(k + 1));
+    EXPECT_EQ(tr.start, t);
+    // The k-th entry's duration is the draw keyed by k (independent of everything else).
+    EXPECT_EQ(tr.duration, cell::draw_duration(m.phases[tr.phase], {seed, rng::Stream::CellCycle,
+                                                                    static_cast<std::uint64_t>(k), c}));
+    EXPECT_EQ(cell::phase_end(tr), t + tr.duration);
+    EXPECT_EQ(entry.released, (std::array<ElementId, 2>{0, 0}));
+  }
+  EXPECT_EQ(phases, (std::vector<int>{0, 1, 2, 3, 0, 1}));
+  // Leaving cytokinesis with both poles releases them; leaving it without poles releases nothing.
+  tr.phase = 3, tr.first_nucleus = 11, tr.second_nucleus = 12;
+  EXPECT_EQ(cell::enter_next_phase(m, tr, 70.0, seed, c).released, (std::array<ElementId, 2>{11, 12}));
+  EXPECT_EQ(tr.first_nucleus, 0u);
+  EXPECT_EQ(tr.second_nucleus, 0u);
+  tr.phase = 2, tr.first_nucleus = 11, tr.second_nucleus = 12;  // leaving mitosis: the spindle stays
+  EXPECT_EQ(cell::enter_next_phase(m, tr, 80.0, seed, c).released, (std::array<ElementId, 2>{0, 0}));
+  EXPECT_EQ(tr.second_nucleus, 12u);
+}
+
+TEST(CycleRules, GrowthDoublesOrReachesTheTypeTargetOnAFixedSchedule) {
+  const cell::CycleModel m = standard();
+  cell::CycleTimer tr;
+  tr.phase = 1, tr.start = 100.0, tr.duration = 60.0;  // grow
+  cell::start_growth(tr, 30, 50, false);                // double: as many as it has
+  EXPECT_EQ(tr.insertions, 30u);
+  EXPECT_EQ(tr.grown, 0u);
+  cell::start_growth(tr, 30, 50, true);  // twice the type's 50
+  EXPECT_EQ(tr.insertions, 70u);
+  cell::start_growth(tr, 120, 50, true);  // already larger: none
+  EXPECT_EQ(tr.insertions, 0u);
+  EXPECT_EQ(cell::next_copy(m, tr), std::numeric_limits<double>::infinity());
+  cell::start_growth(tr, 30, 50, false);
+  EXPECT_DOUBLE_EQ(cell::copy_interval(tr), 2.0);  // T_I / n
+  for (std::uint32_t k = 0; k < tr.insertions; ++k) {
+    tr.grown = k;
+    EXPECT_EQ(cell::next_copy(m, tr), 100.0 + k * 2.0);
+  }
+  tr.grown = tr.insertions;  // all made
+  EXPECT_EQ(cell::next_copy(m, tr), std::numeric_limits<double>::infinity());
+  tr.grown = 0, tr.phase = 0;  // outside grow
+  EXPECT_EQ(cell::next_copy(m, tr), std::numeric_limits<double>::infinity());
+  // An event is due from 1e-9 s before its time on.
+  EXPECT_TRUE(cell::due(5.0, 5.0 - 0.5e-9));
+  EXPECT_FALSE(cell::due(5.0, 5.0 - 2e-9));
+}
+
+TEST(CycleRules, SpindleAxisFollowsTheLongAxisOfAnElongatedCellElseAKeyedRandomDirection) {
+  cell::CycleTimer tr;
+  tr.entries = 3;
+  cell::Shape elongated;
+  elongated.elongation = 1.2, elongated.major = {0.0, 2.0, 0.0};
+  EXPECT_EQ(cell::spindle_axis(elongated, 3, 1, tr, 5), (Vec3{0.0, 1.0, 0.0}));
+  cell::Shape round;
+  round.elongation = 1.04, round.major = {0.0, 1.0, 0.0};  // below 1.05: random
+  const Vec3 a = cell::spindle_axis(round, 3, 1, tr, 5);
+  EXPECT_NEAR(norm(a), 1.0, 1e-15);
+  EXPECT_EQ(a, cell::spindle_axis(round, 3, 1, tr, 5));     // keyed: the same again
+  EXPECT_NE(a, cell::spindle_axis(round, 3, 1, tr, 6));     // another cell
+  EXPECT_NE(a, cell::spindle_axis(round, 3, 2, tr, 5));     // another seed
+  const auto g = rng::normals({1, rng::Stream::CellCycle, 3, 5}, std::uint64_t{1} << 32);
+  const Vec3 expected = Vec3{g[0], g[1], g[2]} * (1.0 / std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+  EXPECT_NEAR(norm(a - expected), 0.0, 1e-15);
+  const Vec3 flat = cell::spindle_axis(round, 2, 1, tr, 5);  // 2D: in the plane
+  EXPECT_EQ(flat.z, 0.0);
+  EXPECT_NEAR(norm(flat), 1.0, 1e-15);
+}
+
+TEST(CycleRules, DivisionMovesTheMothersClockOnAndGivesTheDaughterItsOwnDraws) {
+  const cell::CycleModel m = standard();
+  cell::CycleTimer mother;
+  mother.phase = 3, mother.entries = 9, mother.start = 50.0, mother.duration = 10.0;
+  mother.first_nucleus = 7, mother.second_nucleus = 8, mother.generation = 2, mother.born = 1.0;
+  EXPECT_TRUE(cell::spindle_drives(m, mother));
+  const cell::CycleTimer daughter = cell::divide(mother, 50.0);
+  EXPECT_EQ(mother.generation, 3u);
+  EXPECT_EQ(mother.born, 50.0);
+  EXPECT_EQ(mother.entries, 9u);
+  EXPECT_EQ(mother.second_nucleus, 8u);  // the mother drives the spindle until cytokinesis ends
+  EXPECT_EQ(daughter.phase, 3);
+  EXPECT_EQ(daughter.start, 50.0);
+  EXPECT_EQ(daughter.duration, 10.0);
+  EXPECT_EQ(daughter.generation, 3u);
+  EXPECT_EQ(daughter.born, 50.0);
+  EXPECT_EQ(daughter.entries, 1u);
+  EXPECT_EQ(daughter.second_nucleus, 0u);
+  EXPECT_FALSE(cell::spindle_drives(m, daughter));
+  // The spindle drives in M1 and M2 only, and only with its second pole.
+  cell::CycleTimer tr = mother;
+  tr.phase = 2;
+  EXPECT_TRUE(cell::spindle_drives(m, tr));
+  tr.phase = 0;
+  EXPECT_FALSE(cell::spindle_drives(m, tr));
+  tr.phase = -1;
+  EXPECT_FALSE(cell::spindle_drives(m, tr));
+  EXPECT_DOUBLE_EQ(cell::division_link(1.1, 2e-6), 1.5 * 1.21 * 2e-6);
+}
+
+TEST(GrowthPick, UniformOverTheCandidatesAndKeyedBySeedStepAndCell) {
+  const std::size_t n = 7;
+  const int draws = 70000;
+  std::vector<int> count(n, 0);
+  for (int step = 0; step < draws; ++step) {
+    const std::size_t k = cell::growth_pick(3, static_cast<std::uint64_t>(step), 2, n);
+    ASSERT_LT(k, n);
+    ++count[k];
+  }
+  // Each index: binomial(draws, 1/n), 5 standard deviations.
+  const double mean = draws / static_cast<double>(n), sd = std::sqrt(draws * (1.0 / n) * (1.0 - 1.0 / n));
+  for (int c : count) EXPECT_NEAR(c, mean, 5 * sd);
+  EXPECT_EQ(cell::growth_pick(3, 10, 2, n), cell::growth_pick(3, 10, 2, n));
+  EXPECT_EQ(cell::growth_pick(3, 10, 2, 1), 0u);
+  // The key is (seed, Growth, step, cell): the first uniform scaled to n.
+  const double u = rng::uniforms({3, rng::Stream::Growth, 10, 2})[0];
+  EXPECT_EQ(cell::growth_pick(3, 10, 2, n), std::min(n - 1, static_cast<std::size_t>(u * n)));
 }
 
 TEST(Division, FragmentsJoinTheOtherSide) {

@@ -34,49 +34,26 @@ struct RunObserver {
   virtual void event(const Simulation&, const std::string& /*text*/) {}
 };
 
-// Whole-system and per-cell observables (built-in columns first, then the processes').
-struct Observation {
-  std::vector<std::pair<std::string, double>> system;  // time, stage, cells, elements, mean_rg, ...
-  struct CellRow {
-    CellId cell;
-    int type;
-    std::uint32_t elements;
-    Vec3 centroid;
-    double rg;
-    double phi_sum;  // sum of phi over the cell's elements (element count, counting ramps)
-    std::vector<double> extra;  // values of cell_columns
-  };
-  std::vector<CellRow> cells;
-  std::vector<std::string> cell_columns;  // extra per-cell columns, from processes
-
-  void add_system(std::string name, double value) { system.emplace_back(std::move(name), value); }
-  template <class F>  // value(CellId) for every row
-  void add_cell_column(std::string name, F value) {
-    cell_columns.push_back(std::move(name));
-    for (CellRow& r : cells) r.extra.push_back(value(r.cell));
-  }
-};
-
-class Simulation {
+class Simulation final : public ProcessContext {
  public:
   // initial_state: a saved state (Simulation::save_state) whose elements and cells start the run,
   // before the scenario's own cells are added (the scenario's [initial] checkpoint).
   explicit Simulation(Scenario scenario, std::string_view initial_state = {});
 
-  const Scenario& scenario() const { return scenario_; }
-  Engine& engine() { return *engine_; }
-  const Engine& engine() const { return *engine_; }
-  const std::vector<potentials::ScaledParams>& scaled() const { return scaled_; }
-  const std::vector<CellId>& grow_cells() const { return grow_cells_; }
+  const Scenario& scenario() const override { return scenario_; }
+  Engine& engine() override { return *engine_; }
+  const Engine& engine() const override { return *engine_; }
+  const std::vector<potentials::ScaledParams>& scaled() const override { return scaled_; }
+  const std::vector<CellId>& grow_cells() const override { return grow_cells_; }
 
-  std::size_t stage() const { return stage_; }
-  std::uint64_t stage_step() const { return stage_step_; }
-  std::uint64_t stage_steps(std::size_t k) const;
+  std::size_t stage() const override { return stage_; }
+  std::uint64_t stage_step() const override { return stage_step_; }
+  std::uint64_t stage_steps(std::size_t k) const override;
   bool finished() const { return stage_ >= scenario_.stages.size(); }
   std::uint64_t frames_written() const { return frames_; }
   bool has_process(const std::string& name) const;
   // True at the steps of the current stage that fall on `interval` (s); every step for 0.
-  bool due_now(double interval) const { return interval <= 0.0 || due(interval, stage_step_); }
+  bool due_now(double interval) const override { return interval <= 0.0 || due(interval, stage_step_); }
 
   // Runs to the end of the protocol (or from where a loaded state stopped).
   void run(RunObserver& observer);
@@ -84,7 +61,7 @@ class Simulation {
   Observation observe() const;
 
   // Reported to the observer after the processes of the current step ("creep: top layer detached").
-  void report_event(std::string text) { events_.push_back(std::move(text)); }
+  void report_event(std::string text) override { events_.push_back(std::move(text)); }
 
   // Checks what would fail at the first step (box too small for the cutoff, elements behind a wall
   // of the current stage, a time step far above the stability limit: InputError) so that it is

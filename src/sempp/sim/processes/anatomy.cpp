@@ -9,7 +9,7 @@
 #include "sempp/core/error.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/sim/processes/common.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -83,14 +83,14 @@ namespace {
 
 class Membrane final : public Process {
  public:
-  Membrane(const ProcessConfig& c, Simulation& sim)
+  Membrane(const ProcessConfig& c, ProcessContext& sim)
       : interval_(config_number(c, "interval")), params_(membrane_params(c, sim.scenario(), sim.scaled())) {}
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     if (!sim.due_now(interval_)) return;
     Engine& e = sim.engine();
     cell::detect_membrane(e.elements, e.current_neighbor_list(), e.config().box, params_);
   }
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const ElementStore& s = sim.engine().elements;
     std::vector<double> count(sim.engine().cells.size(), 0.0);
     double sce = 0.0, membrane = 0.0;
@@ -112,15 +112,15 @@ class Membrane final : public Process {
 
 class Density final : public Process {
  public:
-  Density(const ProcessConfig& c, Simulation& sim)
+  Density(const ProcessConfig& c, ProcessContext& sim)
       : interval_(config_number(c, "interval")),
         radius_(radius_per_type(sim, config_number(c, "radius"), "processes.density.radius")) {}
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     if (!sim.due_now(interval_)) return;
     Engine& e = sim.engine();
     cell::count_density(e.elements, e.current_neighbor_list(), e.config().box, radius_);
   }
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const ElementStore& s = sim.engine().elements;
     double n = 0, d_int = 0, d_ext = 0;
     for (Slot i = 0; i < s.slots(); ++i)
@@ -138,9 +138,9 @@ class Density final : public Process {
 
 class Polarity final : public Process {
  public:
-  Polarity(const ProcessConfig& c, Simulation& sim) : s_(polarity_settings(c, sim.scenario().system.dimension)) {}
+  Polarity(const ProcessConfig& c, ProcessContext& sim) : s_(polarity_settings(c, sim.scenario().system.dimension)) {}
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     if (!sim.due_now(s_.interval)) return;
     Engine& e = sim.engine();
     const Box& box = e.config().box;
@@ -157,7 +157,7 @@ class Polarity final : public Process {
     cell::set_polar_distances(e.elements, e.cells, shapes, box);
   }
 
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const CellTable& cells = sim.engine().cells;
     double sum = 0.0, n = 0.0;
     for (const Cell& c : cells.rows)
@@ -183,10 +183,10 @@ class Polarity final : public Process {
 // R_nuc, and each element fills about r_eq/2 around its centre) is the fraction f of the cell.
 class Nucleus final : public Process {
  public:
-  Nucleus(const ProcessConfig& c, Simulation&)
+  Nucleus(const ProcessConfig& c, ProcessContext&)
       : settings_(nucleus_settings(c)) {}
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     if (done_) return;
     done_ = true;
     Engine& e = sim.engine();
@@ -218,12 +218,12 @@ class Nucleus final : public Process {
     }
   }
 
-  void step(Simulation&) override {}
+  void step(ProcessContext&) override {}
 
   std::string save() const override { return done_ ? "1" : "0"; }
   void load(std::string_view in) override { done_ = in == "1"; }
 
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const ElementStore& s = sim.engine().elements;
     double n = 0;
     for (Slot i = 0; i < s.slots(); ++i) n += s.alive(i) && s.kind[i] == ElementKind::Nucleus ? 1 : 0;
@@ -257,7 +257,7 @@ ProcessInfo membrane_process_info() {
                n_int, n_ext,
                number_key("normal_radius_3d", "r_eq", 2.0, 0.0, 2.5,
                           "3D: the normal averages the directions to same-cell neighbours within this")};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Membrane>(c, sim);
   };
   return info;
@@ -269,7 +269,7 @@ ProcessInfo density_process_info() {
   info.doc = "Cytoskeleton density (Sec. 4.2): d_int and d_ext, the numbers of elements of the same and of other "
              "cells within R_dens of every element (d = d_int + d_ext).";
   info.keys = {interval_key(), number_key("radius", "r_eq", 1.5, 0.0, 2.5, "R_dens")};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Density>(c, sim);
   };
   return info;
@@ -293,7 +293,7 @@ ProcessInfo polarity_process_info() {
                number_key("rotational_diffusion", "rad^2/s", 0.0, 0.0, std::numeric_limits<double>::infinity(),
                           "D_r of the imposed polarity: angle increments sqrt(2 D_r dt) per evaluation", false),
                in_plane};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Polarity>(c, sim);
   };
   return info;
@@ -309,7 +309,7 @@ ProcessInfo nucleus_process_info() {
   radius.min = 0.0, radius.min_exclusive = true;
   info.keys = {number_key("volume_fraction", "", 0.1, 0.0, 0.5, "f, fraction of the cell's volume (area in 2D)"),
                number_key("ramp", "s", 100.0, 0.0, std::numeric_limits<double>::infinity(), "T_p of the nucleus's phi ramp", false), radius};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Nucleus>(c, sim);
   };
   return info;

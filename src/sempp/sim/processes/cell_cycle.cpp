@@ -14,7 +14,7 @@
 #include "sempp/potentials/scaling.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/sim/processes/common.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -75,10 +75,10 @@ namespace {
 
 class CellCycle final : public Process {
  public:
-  CellCycle(const ProcessConfig& c, Simulation& sim)
+  CellCycle(const ProcessConfig& c, ProcessContext& sim)
       : settings_(cell_cycle_settings(c)), model_(settings_.model), types_(acting_types(c, sim.scenario(), "cell_cycle")) {}
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     Engine& e = sim.engine();
     if (reference_.empty()) {  // SCEs per cell of each type when the cycle begins (the first cell's)
       reference_.assign(sim.scenario().types.size(), 0);
@@ -97,7 +97,7 @@ class CellCycle final : public Process {
       }
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     Engine& e = sim.engine();
     const double t = e.time();
     std::vector<CellId> growing, ending;
@@ -129,7 +129,7 @@ class CellCycle final : public Process {
     }
   }
 
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const Engine& e = sim.engine();
     const ElementStore& s = e.elements;
     std::vector<std::uint32_t> sce(e.cells.size(), 0);
@@ -200,7 +200,7 @@ class CellCycle final : public Process {
     return tr;
   }
 
-  void enter_next_phase(Simulation& sim, CellId c) {
+  void enter_next_phase(ProcessContext& sim, CellId c) {
     Engine& e = sim.engine();
     Timer& tr = timers_[c];
     const cell::PhaseEntry entry = cell::enter_next_phase(model_, tr.cycle, e.time(), sim.scenario().system.seed, c);
@@ -223,7 +223,7 @@ class CellCycle final : public Process {
   // I: one random SCE (among the growth_centre_fraction nearest the nucleus, or the centroid
   // without one) duplicated at its position every T_I / n, phi ramped over T_p = T_I / n, n times:
   // n = N0, the SCEs at the start of I (growth_target = double), or up to the type's target.
-  void grow(Simulation& sim, const std::vector<CellId>& due) {
+  void grow(ProcessContext& sim, const std::vector<CellId>& due) {
     Engine& e = sim.engine();
     const ElementStore& s = e.elements;
     const auto members = sce_members(s, due, false);
@@ -260,7 +260,7 @@ class CellCycle final : public Process {
   //    cell's surface, docs/experiments/proliferation.md).
   // The sum of a cell's nucleus forces is taken back evenly from its SCEs (from both daughters'
   // during M2), so these forces are internal: the cell's centroid is kept.
-  void drive_nuclei(Simulation& sim) {
+  void drive_nuclei(ProcessContext& sim) {
     if (!sim.due_now(cell::kDriveInterval)) return;
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
@@ -325,7 +325,7 @@ class CellCycle final : public Process {
 
   // M1: the nucleus drops to phi = 0 and a second one is inserted at its position; both ramp to
   // 1 over T_M1 and push apart; the SCEs swell to phi_s over T_M1.
-  void begin_mitosis(Simulation& sim, CellId c, cell::CycleTimer& tr) {
+  void begin_mitosis(ProcessContext& sim, CellId c, cell::CycleTimer& tr) {
     Engine& e = sim.engine();
     const Slot n = nucleus_of(e.elements, c);
     if (n == kNoSlot)
@@ -353,7 +353,7 @@ class CellCycle final : public Process {
   // (a bent cell in a crowd), the split is made along the cell instead (cell::split_mother). The
   // second nucleus's side becomes the daughter. Elements are linked within 1.5 r_eq, times the pair
   // factor phi_s^2 of the swollen cell.
-  void divide(Simulation& sim, CellId c, Timer& tr) {
+  void divide(ProcessContext& sim, CellId c, Timer& tr) {
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
     const Box& box = e.config().box;
@@ -455,7 +455,7 @@ ProcessInfo cell_cycle_process_info() {
                numbers("sd", {8.0, 6.0, 2.0, 1.0}, "standard deviation of each phase's duration"),
                strings("next", {"I", "M1", "M2", "G0"}, "the phase that follows each phase"),
                start, swelling, centre, target, spindle, centering, min_daughter, types};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<CellCycle>(c, sim);
   };
   return info;

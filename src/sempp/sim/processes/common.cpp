@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "sempp/core/error.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -40,7 +40,7 @@ std::vector<double> radius_per_type(const Scenario& sc, const std::vector<potent
   return out;
 }
 
-std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key) {
+std::vector<double> radius_per_type(const ProcessContext& sim, double in_req, const std::string& key) {
   return radius_per_type(sim.scenario(), sim.scaled(), in_req, key);
 }
 

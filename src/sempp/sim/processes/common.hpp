@@ -12,7 +12,6 @@
 
 namespace sempp {
 
-class Simulation;
 
 // Cell types a process acts on: the names in its `types` key, or all when absent.
 std::vector<bool> acting_types(const ProcessConfig& c, const Scenario& sc, const std::string& process);
@@ -24,7 +23,7 @@ KeySpec number_key(std::string name, std::string unit, std::optional<double> def
 
 // A radius given in units of r_eq, per cell type in metres; at most the type's cutoff (the neighbour
 // lists' reach), else an InputError naming `key`.
-std::vector<double> radius_per_type(const Simulation& sim, double in_req, const std::string& key);
+std::vector<double> radius_per_type(const ProcessContext& sim, double in_req, const std::string& key);
 std::vector<double> radius_per_type(const Scenario& sc, const std::vector<potentials::ScaledParams>& scaled,
                                     double in_req, const std::string& key);
 

@@ -10,7 +10,7 @@
 #include "sempp/core/error.hpp"
 #include "sempp/rheology/plates.hpp"
 #include "sempp/sim/processes/common.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -53,7 +53,7 @@ bool contains(const std::vector<ElementId>& sorted, ElementId id) {
 
 class Creep final : public Process {
  public:
-  Creep(const ProcessConfig& c, Simulation& sim)
+  Creep(const ProcessConfig& c, ProcessContext& sim)
       : settings_(creep_settings(c, sim.scenario().system.dimension)) {
     const Scenario& sc = sim.scenario();
     r_eq_ = sim.scaled().front().r_eq;
@@ -66,7 +66,7 @@ class Creep final : public Process {
     }
   }
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     Engine& e = sim.engine();
     ElementStore& s = e.elements;
     if (!tagged_) {
@@ -98,7 +98,7 @@ class Creep final : public Process {
     samples_.clear();
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     const bool last = sim.stage_step() == sim.stage_steps(sim.stage());
     if (ruptured_ || !(sim.due_now(settings_.check_interval) || last)) return;
     Engine& e = sim.engine();
@@ -126,7 +126,7 @@ class Creep final : public Process {
 
   // At the end of a loaded stage: creep when the strain rate of its last second has fallen below
   // flow_ratio times that of its first second; otherwise the cell flows (plastic deformation).
-  void report_flow(Simulation& sim) {
+  void report_flow(ProcessContext& sim) {
     if (samples_.size() < 4) return;
     const double t0 = samples_.front().time, t1 = samples_.back().time;
     const double span = std::min(1.0, 0.5 * (t1 - t0));
@@ -146,7 +146,7 @@ class Creep final : public Process {
     }
   }
 
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const ElementStore& s = sim.engine().elements;
     const double top = tagged_ ? rheology::mean_coordinate(s, slots_of(s, top_), settings_.axis) : kNaN;
     const double bottom = tagged_ ? rheology::mean_coordinate(s, slots_of(s, bottom_), settings_.axis) : kNaN;
@@ -252,7 +252,7 @@ ProcessInfo creep_process_info() {
                  "fraction of its first second's",
                  false),
   };
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Creep>(c, sim);
   };
   return info;

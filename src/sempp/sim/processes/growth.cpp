@@ -5,7 +5,7 @@
 
 #include "sempp/core/error.hpp"
 #include "sempp/cell/growth.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -13,7 +13,7 @@ namespace {
 
 class Growth final : public Process {
  public:
-  Growth(const ProcessConfig& config, Simulation& sim) {
+  Growth(const ProcessConfig& config, ProcessContext& sim) {
     const Scenario& sc = sim.scenario();
     const GrowthSettings s = growth_settings(config, sc);
     for (CellId c : sim.grow_cells()) cells_[c] = Cell{s.target_of(sc.types[sim.engine().cells[c].type]), 0};
@@ -24,11 +24,11 @@ class Growth final : public Process {
     require(interval_ > 0.0, "processes.growth.duration", "> 0 s (or a stage running growth)", s.duration);
   }
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     if (!started_) start_ = sim.engine().time(), started_ = true;
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     Engine& e = sim.engine();
     const double t = e.time();
     // Event k of a cell happens at start + k T/N (k = 1 .. target - 1).
@@ -78,7 +78,7 @@ class Growth final : public Process {
     }
   }
 
-  void observe(const Simulation&, Observation& o) const override {
+  void observe(const ProcessContext&, Observation& o) const override {
     std::size_t growing = 0;
     for (const auto& [id, cell] : cells_) growing += cell.events + 1 < cell.target ? 1 : 0;
     o.add_system("growing_cells", static_cast<double>(growing));
@@ -124,7 +124,7 @@ ProcessInfo growth_process_info() {
   KeySpec target = key_spec("target", ValueKind::Integer, "", "N, elements to grow to (default: the cell type's elements)");
   target.min = 1.0;
   info.keys = {duration, ramp, target};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Growth>(c, sim);
   };
   return info;

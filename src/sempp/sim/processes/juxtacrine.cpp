@@ -11,7 +11,7 @@
 #include "sempp/signaling/contacts.hpp"
 #include "sempp/signaling/juxtacrine.hpp"
 #include "sempp/sim/processes/common.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -63,10 +63,10 @@ namespace {
 // tau = tau_stage + time_scale (t - t_stage), converted to minutes once (signaling::kSecondsPerMinute).
 class Juxtacrine final : public Process {
  public:
-  Juxtacrine(const ProcessConfig& c, Simulation& sim)
+  Juxtacrine(const ProcessConfig& c, ProcessContext& sim)
       : s_(juxtacrine_settings(c, sim.scenario(), sim.scaled())) {}
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     Engine& e = sim.engine();
     if (const auto bad = signaling::cells_without_membrane(e.elements, e.cells.size()); !bad.empty())
       throw InputError("processes.juxtacrine: cell " + std::to_string(bad.front()) +
@@ -80,7 +80,7 @@ class Juxtacrine final : public Process {
     initialized_ = true;
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     Engine& e = sim.engine();
     const double elapsed = s_.time_scale * (e.time() - stage_time_);
     const auto due = stage_steps_ + static_cast<std::uint64_t>(std::floor(elapsed / s_.dt + 1e-9));
@@ -108,7 +108,7 @@ class Juxtacrine final : public Process {
     weights_valid_ = false;
   }
 
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const Engine& e = sim.engine();
     const signaling::ContactWeights& w = weights(sim);
     std::vector<Species> x(e.cells.size());
@@ -136,7 +136,7 @@ class Juxtacrine final : public Process {
  private:
   // The contact weights for the current positions, recomputed only after the mechanics moved or
   // the elements changed (also in stages without this process, for the observed columns).
-  const signaling::ContactWeights& weights(const Simulation& sim) const {
+  const signaling::ContactWeights& weights(const ProcessContext& sim) const {
     const Engine& e = sim.engine();
     const std::uint64_t signature = e.elements.next_id() ^ (e.elements.live() << 32) ^ (e.cells.size() << 48);
     if (!weights_valid_ || signature != signature_ || e.moving_steps() != moving_steps_) {
@@ -208,7 +208,7 @@ ProcessInfo juxtacrine_process_info() {
       number_key("contact_radius", "r_eq", 1.5, 0.0, kInf, "r_m, membrane elements of two cells within it are in contact (Eq. 23)"),
       normalisation,
   };
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Juxtacrine>(c, sim);
   };
   return info;

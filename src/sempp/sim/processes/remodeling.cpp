@@ -12,7 +12,7 @@
 #include "sempp/core/error.hpp"
 #include "sempp/integrate/rng.hpp"
 #include "sempp/sim/processes/common.hpp"
-#include "sempp/sim/simulation.hpp"
+#include "sempp/sim/process.hpp"
 
 namespace sempp {
 
@@ -71,11 +71,11 @@ namespace {
 
 class Migration final : public Process {
  public:
-  Migration(const ProcessConfig& c, Simulation& sim) : s_(migration_settings(c, sim.scenario())) {
+  Migration(const ProcessConfig& c, ProcessContext& sim) : s_(migration_settings(c, sim.scenario())) {
     require_companion(sim.scenario(), "migration", "polarity");
   }
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     Engine& e = sim.engine();
     if (clock_.started) return;
     clock_.begin(e.time());
@@ -85,7 +85,7 @@ class Migration final : public Process {
         cells_[c] = Track{0, shapes[c].centroid, shapes[c].centroid, 0.0, Vec3{}};
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     Engine& e = sim.engine();
     const double t = e.time();
     std::vector<CellId> due;
@@ -139,7 +139,7 @@ class Migration final : public Process {
     }
   }
 
-  void observe(const Simulation& sim, Observation& o) const override {
+  void observe(const ProcessContext& sim, Observation& o) const override {
     const Engine& e = sim.engine();
     const double elapsed = e.time() - clock_.start;
     auto value = [&](CellId c, int what) {
@@ -240,12 +240,12 @@ namespace {
 
 class Remodeling final : public Process {
  public:
-  Remodeling(const ProcessConfig& c, Simulation& sim) : s_(remodeling_settings(c, sim.scenario())) {
+  Remodeling(const ProcessConfig& c, ProcessContext& sim) : s_(remodeling_settings(c, sim.scenario())) {
     require_companion(sim.scenario(), "remodeling", "density");
     if (s_.where != RemodelingSettings::Where::All) require_companion(sim.scenario(), "remodeling", "membrane");
   }
 
-  void begin_stage(Simulation& sim) override {
+  void begin_stage(ProcessContext& sim) override {
     Engine& e = sim.engine();
     if (clock_.started) return;
     clock_.begin(e.time());
@@ -253,7 +253,7 @@ class Remodeling final : public Process {
       if (e.cells[c].alive && s_.types[e.cells[c].type]) events_[c] = 0;
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     Engine& e = sim.engine();
     std::vector<CellId> due;
     for (auto& [c, n] : events_)
@@ -305,7 +305,7 @@ class Remodeling final : public Process {
 
 class CellPair final : public Process {
  public:
-  CellPair(const ProcessConfig& c, Simulation& sim) : interval_(config_number(c, "interval")) {
+  CellPair(const ProcessConfig& c, ProcessContext& sim) : interval_(config_number(c, "interval")) {
     const auto& ids = std::get<std::vector<double>>(c.at("cells"));
     require(ids.size() == 2 && ids[0] != ids[1], "processes.cell_pair.cells", "two different cell ids",
             static_cast<double>(ids.size()));
@@ -316,7 +316,7 @@ class CellPair final : public Process {
     contact_ = config_number(c, "contact") * sim.scaled()[sim.engine().cells[a_].type].r_eq;
   }
 
-  void step(Simulation& sim) override {
+  void step(ProcessContext& sim) override {
     if (!sim.due_now(interval_)) return;
     Engine& e = sim.engine();
     const Box& box = e.config().box;
@@ -351,7 +351,7 @@ class CellPair final : public Process {
     have_angle_ = r.get<bool>(), contact_flag_ = r.get<bool>();
   }
 
-  void observe(const Simulation&, Observation& o) const override {
+  void observe(const ProcessContext&, Observation& o) const override {
     o.add_system("pair_distance", distance_);
     o.add_system("pair_contact", contact_flag_ ? 1.0 : 0.0);
     o.add_system("pair_angle", unwrapped_);
@@ -377,7 +377,7 @@ ProcessInfo migration_process_info() {
                number_key("pi_p", "", 1.0, -kInf, kInf, "pi_p: front threshold mu + pi_p sigma"),
                number_key("pi_dp", "", 1.0, -kInf, kInf, "pi_dp: rear threshold mu - pi_dp sigma"),
                types_key("cell types that migrate (default: all)")};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Migration>(c, sim);
   };
   return info;
@@ -401,7 +401,7 @@ ProcessInfo remodeling_process_info() {
                choice_key("direction", {"low_to_high", "high_to_low"},
                           "low_to_high (default): remove where the density is low, insert where it is high"),
                types_key("cell types that remodel (default: all)")};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<Remodeling>(c, sim);
   };
   return info;
@@ -416,7 +416,7 @@ ProcessInfo cell_pair_process_info() {
   cells.default_value = std::vector<double>{0.0, 1.0};
   info.keys = {cells, number_key("contact", "r_eq", 1.5, 0.0, kInf, "contact distance", true),
                number_key("interval", "s", 0.1, 0.0, kInf, "time between evaluations (0: every step)", false)};
-  info.make = [](const ProcessConfig& c, Simulation& sim) -> std::unique_ptr<Process> {
+  info.make = [](const ProcessConfig& c, ProcessContext& sim) -> std::unique_ptr<Process> {
     return std::make_unique<CellPair>(c, sim);
   };
   return info;
