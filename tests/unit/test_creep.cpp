@@ -63,6 +63,9 @@ TEST(CreepGeometry, ProjectedAreaAndLayersOfALattice) {
   EXPECT_NEAR(projected_area(s, top, 2), 4 * a * 3 * a, 1e-24);
   EXPECT_NEAR(projected_area(s, top, 0), 0.0, 1e-24);  // one row seen along x... a line in (y, z)? no: a plane
   EXPECT_DOUBLE_EQ(mean_coordinate(s, top, 2), 5 * a);
+  EXPECT_DOUBLE_EQ(extent(s, 2), 5 * a);  // the authors' L: max z - min z of all elements
+  EXPECT_DOUBLE_EQ(extent(s, 0), 4 * a);
+  EXPECT_EQ(extent(ElementStore{}, 2), 0.0);
   // A layer one spacing thick takes two planes; a cell thinner than two layers gives its elements
   // to the bottom only, never to both.
   const Layers thick = select_layers(s, 2, 1.01 * a);
@@ -77,6 +80,9 @@ TEST(CreepLoad, RulesAndTheAuthorsForce) {
   EXPECT_DOUBLE_EQ(load_per_element(LoadRule::Plate, 15.0, 2e-10, 40, r_eq, 0.0), 15.0 * 2e-10 / 40);
   EXPECT_DOUBLE_EQ(load_per_element(LoadRule::Printed, 15.0, 2e-10, 40, r_eq, 0.0), 15.0 * M_PI * r_eq * r_eq);
   EXPECT_DOUBLE_EQ(load_per_element(LoadRule::Force, 15.0, 2e-10, 40, r_eq, 3e-12), 3e-12);
+  // Total: the same load on the layer whatever it holds (35 or 62 elements).
+  EXPECT_DOUBLE_EQ(load_per_element(LoadRule::Total, 15.0, 2e-10, 35, r_eq, 35 * 3e-12), 3e-12);
+  EXPECT_DOUBLE_EQ(62 * load_per_element(LoadRule::Total, 15.0, 2e-10, 62, r_eq, 35 * 3e-12), 35 * 3e-12);
   EXPECT_DOUBLE_EQ(implied_stress(15.0 * 2e-10 / 40, 40, 2e-10), 15.0);
   EXPECT_EQ(implied_stress(1.0, 40, 0.0), 0.0);
   // The authors' "15 Pa" input (15169.35 fN per top element) is about a tenth of the printed rule.

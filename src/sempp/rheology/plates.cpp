@@ -18,6 +18,7 @@ double load_per_element(LoadRule rule, double sigma, double area, std::size_t n,
     case LoadRule::Plate: return sigma * area / static_cast<double>(n);
     case LoadRule::Printed: return sigma * M_PI * r_eq * r_eq;
     case LoadRule::Force: return force;
+    case LoadRule::Total: return force / static_cast<double>(n);
   }
   return 0.0;
 }
@@ -85,6 +86,13 @@ double mean_coordinate(const ElementStore& s, const std::vector<Slot>& slots, in
   for (Slot i : slots)
     if (s.alive(i)) sum += s.position[i][axis], ++n;
   return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+double extent(const ElementStore& s, int axis) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (Slot i = 0; i < s.slots(); ++i)
+    if (s.alive(i)) lo = std::min(lo, s.position[i][axis]), hi = std::max(hi, s.position[i][axis]);
+  return hi >= lo ? hi - lo : 0.0;
 }
 
 Connectivity connectivity(const ElementStore& s, const neighbors::VerletList& list, const Box& box, double link,

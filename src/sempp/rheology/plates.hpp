@@ -16,10 +16,12 @@ namespace sempp::rheology {
 // How a stress sigma becomes a force on each of the n top-layer elements (docs/experiments/creep.md):
 //   Plate:   sigma A / n, A the projected area of the top layer (a real plate's load);
 //   Printed: sigma pi r_eq^2 (the paper's rule as printed; about ten times the authors' inputs);
-//   Force:   an explicit force per element.
-enum class LoadRule { Plate, Printed, Force };
+//   Force:   an explicit force per element (the authors' inputs: 15169.35 fN for "15 Pa");
+//   Total:   an explicit total force shared evenly, force / n (cells whose top layers hold
+//            different numbers of elements carry the same load).
+enum class LoadRule { Plate, Printed, Force, Total };
 
-// Force per top-layer element (N). `force` is used by LoadRule::Force only; n > 0.
+// Force per top-layer element (N). `force` is used by LoadRule::Force and Total only; n > 0.
 double load_per_element(LoadRule rule, double sigma, double area, std::size_t n, double r_eq, double force);
 
 // The stress a load per element implies on a plate of area A: n f / A (Pa); 0 when A = 0.
@@ -41,6 +43,10 @@ Layers select_layers(const ElementStore& s, int axis, double thickness);
 
 // Mean x[axis] of the live elements among `slots` (m); 0 when there are none.
 double mean_coordinate(const ElementStore& s, const std::vector<Slot>& slots, int axis);
+
+// Extent of all live elements along `axis`: max x[axis] - min x[axis] (m; 0 without elements), the
+// authors' cell length L in the creep strain (L - L0) / L0.
+double extent(const ElementStore& s, int axis);
 
 // Connectivity of the SCEs, two elements linked when closer than `link` (m), over the rows of the
 // neighbour list (which must be valid for the current positions and reach beyond `link`).

@@ -29,12 +29,16 @@ CreepSettings creep_settings(const ProcessConfig& c, int dimension) {
     throw InputError("processes.creep.axis: axis " + axis + " does not exist in " + std::to_string(dimension) + "D");
   s.rule = rule == "printed" ? rheology::LoadRule::Printed
            : rule == "force" ? rheology::LoadRule::Force
+           : rule == "total" ? rheology::LoadRule::Total
                              : rheology::LoadRule::Plate;
-  if (s.rule == rheology::LoadRule::Force) {
+  if (s.rule == rheology::LoadRule::Force || s.rule == rheology::LoadRule::Total) {
     const auto force = config_optional(c, "force");
-    if (!force) throw InputError("processes.creep.force: required with rule = \"force\" (N per top-layer element)");
+    if (!force)
+      throw InputError("processes.creep.force: required with rule = \"" + rule + "\" (N " +
+                       (s.rule == rheology::LoadRule::Force ? "per top-layer element" : "on the whole top layer") + ")");
     s.force = *force;
   }
+  s.extent_strain = std::get<std::string>(c.at("strain")) == "extent";
   s.stress = config_number(c, "stress");
   s.layer = config_optional(c, "layer");
   s.link = config_number(c, "link");
@@ -89,7 +93,8 @@ class Creep final : public Process {
     load_ = loaded ? rheology::load_per_element(settings_.rule, settings_.stress, area_, top.size(), r_eq_,
                                                 settings_.force)
                    : 0.0;
-    stress_now_ = loaded && settings_.rule != rheology::LoadRule::Force ? settings_.stress : 0.0;
+    const bool by_force = settings_.rule == rheology::LoadRule::Force || settings_.rule == rheology::LoadRule::Total;
+    stress_now_ = loaded && !by_force ? settings_.stress : 0.0;
     Vec3 f{};
     f[settings_.axis] = load_;  // away from the bottom layer: tension
     for (Slot i : top) e.set_external_force(i, f);
@@ -151,8 +156,10 @@ class Creep final : public Process {
     const double top = tagged_ ? rheology::mean_coordinate(s, slots_of(s, top_), settings_.axis) : kNaN;
     const double bottom = tagged_ ? rheology::mean_coordinate(s, slots_of(s, bottom_), settings_.axis) : kNaN;
     const double h = top - bottom;
-    o.add_system("strain", !ruptured_ && !std::isnan(h0_) ? (h - h0_) / h0_ : kNaN);
+    const double length = settings_.extent_strain ? rheology::extent(s, settings_.axis) : h;
+    o.add_system("strain", !ruptured_ && !std::isnan(h0_) ? (length - h0_) / h0_ : kNaN);
     o.add_system("height", h);
+    if (settings_.extent_strain) o.add_system("extent", length);
     o.add_system("top", top);
     o.add_system("bottom", bottom);
     o.add_system("stress", stress_now_);
@@ -193,7 +200,10 @@ class Creep final : public Process {
     return out;
   }
 
+  // The length the strain is measured on: the distance between the layers' mean positions, or
+  // the extent of all elements (strain = "extent").
   double height(const ElementStore& s) const {
+    if (settings_.extent_strain) return rheology::extent(s, settings_.axis);
     return rheology::mean_coordinate(s, slots_of(s, top_), settings_.axis) -
            rheology::mean_coordinate(s, slots_of(s, bottom_), settings_.axis);
   }
@@ -232,16 +242,25 @@ ProcessInfo creep_process_info() {
   axis.choices = {"x", "y", "z"}, axis.default_value = std::string("z");
   KeySpec rule = key_spec("rule", ValueKind::String, "",
                           "load per top-layer element: plate = stress x projected area of the top layer / elements "
-                          "(a real plate); printed = stress pi r_eq^2 (Sec. 4.1 as printed); force = `force`");
-  rule.choices = {"plate", "printed", "force"}, rule.default_value = std::string("plate");
+                          "(a real plate); printed = stress pi r_eq^2 (Sec. 4.1 as printed); force = `force` "
+                          "(the authors' inputs); total = `force` / elements (the same total load whatever the "
+                          "layer holds)");
+  rule.choices = {"plate", "printed", "force", "total"}, rule.default_value = std::string("plate");
+  KeySpec strain = key_spec("strain", ValueKind::String, "",
+                            "the length L of strain = (L - L0) / L0: layers = between the layers' mean positions; "
+                            "extent = max - min over all elements along the axis (the authors')");
+  strain.choices = {"layers", "extent"}, strain.default_value = std::string("layers");
   KeySpec stages = key_spec("loaded_stages", ValueKind::Strings, "", "stages in which the load is applied");
   stages.default_value = std::vector<std::string>{"load"};
   info.keys = {
       axis,
       number_key("layer", "m", std::nullopt, 0.0, kInf, "thickness of the tagged layers (default: r_eq)"),
       rule,
+      strain,
       number_key("stress", "Pa", 0.0, 0.0, kInf, "sigma, applied in the loaded stages", false),
-      number_key("force", "N", std::nullopt, 0.0, kInf, "force per top-layer element (rule = \"force\")", false),
+      number_key("force", "N", std::nullopt, 0.0, kInf,
+                 "rule = \"force\": the force on each top-layer element; rule = \"total\": on the whole top layer",
+                 false),
       stages,
       number_key("link", "r_eq", 1.5, 0.0, kInf, "two elements closer than this are connected (rupture detection)"),
       number_key("min_piece", "", 0.02, 0.0, 1.0,

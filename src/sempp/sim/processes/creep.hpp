@@ -23,7 +23,8 @@ struct CreepSettings {
   int axis = 0;                         // 0, 1, 2: x, y, z
   rheology::LoadRule rule = rheology::LoadRule::Plate;
   double stress = 0.0;                  // sigma (Pa)
-  double force = 0.0;                   // N per top-layer element (rule = "force")
+  double force = 0.0;                   // N per top-layer element (rule = "force"), on the layer ("total")
+  bool extent_strain = false;           // strain = "extent": L = max - min of all elements along the axis
   std::optional<double> layer;          // m; not given: r_eq
   double link = 0.0;                    // r_eq
   std::vector<std::string> loaded_stages;
