@@ -282,6 +282,7 @@ std::string seconds_text(double s) {
 
 void run_ensemble(const EnsembleOptions& o) {
   Plan p = make_plan(o);  // every check before the first file
+  const io::DirectoryLock lock(p.out);  // one ensemble writes here (each run also locks its own directory)
   for (const io::Variation& v : p.variations) {
     std::error_code ec;
     const fs::path dir = fs::path(p.out) / "runs" / v.name;

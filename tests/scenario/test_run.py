@@ -350,6 +350,68 @@ class Resume(Base):
         self.assertEqual(rows[0]["time"], 0.0)
 
 
+class OneWriter(Base):
+    """One writer per output directory: a second `run`, `--resume` or `--force` on a directory being
+    written stops at once and leaves the running one intact; a killed writer leaves no stale lock."""
+    LONG = ["--threads", "1", "--set", "stages.grow.duration=20", "--set", "stages.adhere.duration=20"]
+
+    def start(self, d):
+        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", d, *self.LONG], text=True,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        lock = os.path.join(d, ".sempp-lock")
+        for _ in range(200):  # until the run holds its lock
+            if os.path.exists(lock) and slurp(lock, "r").startswith(f"pid {proc.pid} "):
+                break
+            time.sleep(0.02)
+        return proc
+
+    def test_second_writer_stops_and_the_first_finishes_intact(self):
+        d = self.out("race")
+        first = self.start(d)
+        try:
+            time.sleep(1.0)  # its tables exist and grow
+            for extra in (["--resume"], ["--force"], []):
+                p = sempp("run", QUICK, "--out", d, *self.LONG, *extra, check=False)
+                self.assertEqual(p.returncode, 2, (extra, p.stderr))
+                self.assertIn(f"{d} is being written by pid {first.pid} (started ", p.stderr, extra)
+        finally:
+            _, err = first.communicate(timeout=300)
+        self.assertEqual(first.returncode, 0, err)
+        for f in ("observables.csv", "cells.csv"):
+            self.assertNotIn(b"\0", slurp(os.path.join(d, f)), f)
+        self.assertEqual(json.loads(slurp(os.path.join(d, "manifest.json"), "r"))["status"], "finished")
+        # Released when the writer ended: a run can take the directory over.
+        sempp("run", QUICK, "--out", d, *SHORT, "--force")
+
+    def test_a_killed_writer_leaves_no_stale_lock(self):
+        d = self.out("killed")
+        first = self.start(d)
+        time.sleep(1.0)
+        first.send_signal(signal.SIGKILL)
+        first.wait()
+        p = sempp("run", QUICK, "--out", d, *self.LONG, "--resume", check=False)
+        self.assertNotIn("is being written", p.stderr)
+        self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_an_ensemble_directory_has_one_writer(self):
+        d = self.out("ensemble")
+        first = subprocess.Popen([SEMPP, "ensemble", QUICK, "--out", d, "--replicas", "2", "--jobs", "1",
+                                  *self.LONG[2:]], text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                 start_new_session=True)  # its runs too are stopped at the end
+        try:
+            lock = os.path.join(d, ".sempp-lock")
+            for _ in range(200):
+                if os.path.exists(lock) and slurp(lock, "r").startswith(f"pid {first.pid} "):
+                    break
+                time.sleep(0.02)
+            p = sempp("ensemble", QUICK, "--out", d, "--replicas", "2", "--resume", check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(f"{d} is being written by pid {first.pid}", p.stderr)
+        finally:
+            os.killpg(first.pid, signal.SIGKILL)
+            first.wait()
+
+
 class LammpsData(Base):
     def atoms(self, path):
         """{atom id: (molecule, type, x, y, z)} and {atom id: (phi, state, radius)} of a data file

@@ -33,6 +33,23 @@ class AppendFile {
   std::uint64_t size_ = 0;  // bytes written so far, buffered included
 };
 
+// One writer per output directory: an exclusive advisory lock (flock) on DIR/.sempp-lock, taken
+// by the constructor (which creates DIR when needed) and held while the object lives. The kernel
+// releases it when the process ends, however it ends, so a killed run never leaves a stale lock.
+// The file records its holder ("pid N, started T"). Another process's lock: InputError "DIR is
+// being written by pid N (started T)". Children do not inherit it (close-on-exec).
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::string& dir);
+  ~DirectoryLock();
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  static constexpr const char* kFile = ".sempp-lock";
+
+ private:
+  int fd_ = -1;
+};
+
 // The current time, UTC, ISO 8601 ("2024-05-01T12:00:00Z"), for manifests.
 std::string now_iso();
 

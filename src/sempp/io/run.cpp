@@ -299,24 +299,36 @@ void run_scenario(const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
 
   const std::string dir = output_directory(options);
+  // One writer: the lock comes before anything in the directory is read or changed. Bad input
+  // found before the run starts leaves no directory behind when this run made it.
+  std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
+  const DirectoryLock lock(dir);
   std::optional<Checkpoint> resume;
-  if (options.resume) {
-    const std::string ck = (fs::path(dir) / "checkpoint" / "state.ckpt").string();
-    if (!file_exists(ck)) throw InputError("cannot resume: no checkpoint at " + ck);
-    resume = decode_checkpoint(read_file(ck), ck);
-    if (resume->meta.scenario_json != to_json_text(loaded.resolved))
-      throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck);
+  std::unique_ptr<Simulation> simulation;
+  std::vector<std::string> warnings;
+  try {
+    if (options.resume) {
+      const std::string ck = (fs::path(dir) / "checkpoint" / "state.ckpt").string();
+      if (!file_exists(ck)) throw InputError("cannot resume: no checkpoint at " + ck);
+      resume = decode_checkpoint(read_file(ck), ck);
+      if (resume->meta.scenario_json != to_json_text(loaded.resolved))
+        throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck);
+    }
+    simulation = make_simulation(loaded, options.scenario_path);
+    if (resume) {
+      simulation->load_state(resume->state);
+      std::string().swap(resume->state);  // loaded: only the metadata is needed from here on
+    }
+    // The lists (box size), the first stage's walls and the time steps, before any output exists.
+    warnings = simulation->check_start();
+    prepare_directory(dir, options.resume, options.force);
+  } catch (const std::exception&) {
+    if (!existed) fs::remove_all(dir, ec);
+    throw;
   }
-  const std::unique_ptr<Simulation> simulation = make_simulation(loaded, options.scenario_path);
   Simulation& sim = *simulation;
-  if (resume) {
-    sim.load_state(resume->state);
-    std::string().swap(resume->state);  // loaded: only the metadata is needed from here on
-  }
-  // The lists (box size), the first stage's walls and the time steps, before any output exists.
-  const std::vector<std::string> warnings = sim.check_start();
   for (const std::string& w : warnings) std::cerr << "sempp: warning: " << w << "\n";
-  prepare_directory(dir, options.resume, options.force);
 
   RunOutput out(dir, loaded, options, resume ? &*resume : nullptr, warnings);
   if (resume) out.mark_resumed_stage(sim.stage());

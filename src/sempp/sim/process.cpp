@@ -1,7 +1,6 @@
 #include "sempp/sim/process.hpp"
 
 #include "sempp/core/error.hpp"
-
 #include "sempp/sim/processes/anatomy.hpp"
 #include "sempp/sim/processes/cell_cycle.hpp"
 #include "sempp/sim/processes/creep.hpp"
