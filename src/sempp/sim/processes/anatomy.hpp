@@ -24,7 +24,7 @@ cell::MembraneParams membrane_params(const ProcessConfig& c, const Scenario& sc,
 struct PolaritySettings {
   double interval = 0.0;               // s between evaluations (0: every step)
   bool imposed = false;                // `direction` with rotational noise, else the shape's major axis
-  Vec3 direction{1.0, 0.0, 0.0};       // unit
+  Vec3 direction{};                    // unit
   double rotational_diffusion = 0.0;   // D_r (rad^2/s)
   bool in_plane = false;               // 3D: the imposed polarity rotates about z only
 };

@@ -18,8 +18,8 @@ struct JuxtacrineSettings {
   signaling::JuxtacrineParams kinetics;
   signaling::Species initial{};
   double noise = 0.0;       // eps of the initial multiplicative noise
-  double dt = 6.0;          // RK4 step, s of signaling time
-  double time_scale = 1.0;  // signaling time per mechanics time
+  double dt = 0.0;          // RK4 step, s of signaling time
+  double time_scale = 0.0;  // signaling time per mechanics time
   std::vector<double> contact_radius;  // r_m per cell type (m)
   signaling::Normalisation normalisation = signaling::Normalisation::Contacts;
 };

@@ -9,16 +9,16 @@ namespace sempp {
 
 // A [processes.migration] table (validated, defaults filled) of scenario `sc`.
 struct MigrationSettings {
-  double ramp = 1.0;      // T_p (s) of the inserted and of the removed element
-  double interval = 1.0;  // s between a cell's events
-  double pi_p = 1.0, pi_dp = 1.0;
+  double ramp = 0.0;      // T_p (s) of the inserted and of the removed element
+  double interval = 0.0;  // s between a cell's events
+  double pi_p = 0.0, pi_dp = 0.0;
   std::vector<bool> types;  // cell type -> migrates
 };
 MigrationSettings migration_settings(const ProcessConfig& c, const Scenario& sc);
 
 // A [processes.remodeling] table (validated, defaults filled; a preset resolved) of scenario `sc`.
 struct RemodelingSettings {
-  double ramp = 1.0, interval = 1.0;  // s
+  double ramp = 0.0, interval = 0.0;  // s
   enum class Metric { Total, Internal, External } metric = Metric::Total;  // d, d_int, d_ext
   enum class Where { All, Membrane, Interior } where = Where::All;
   bool low_to_high = true;  // copy where the density is highest, remove where it is lowest
