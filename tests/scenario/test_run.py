@@ -353,17 +353,22 @@ class Resume(Base):
 class OneWriter(Base):
     """One writer per output directory: a second `run`, `--resume` or `--force` on a directory being
     written stops at once and leaves the running one intact; a killed writer leaves no stale lock."""
-    LONG = ["--threads", "1", "--set", "stages.grow.duration=20", "--set", "stages.adhere.duration=20"]
+    LONG = ["--threads", "1", "--set", "stages.grow.duration=20", "--set", "stages.adhere.duration=20",
+            "--set", "output.checkpoint_interval=0.5"]
 
-    def start(self, d):
-        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", d, *self.LONG], text=True,
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-        lock = os.path.join(d, ".sempp-lock")
-        for _ in range(200):  # until the run holds its lock
-            if os.path.exists(lock) and slurp(lock, "r").startswith(f"pid {proc.pid} "):
-                break
-            time.sleep(0.02)
+    def start(self, d, output=subprocess.PIPE):
+        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", d, *self.LONG], text=True, stdout=output,
+                                stderr=output)
+        self.wait_for_lock(d, proc)
         return proc
+
+    def wait_for_lock(self, d, proc):
+        lock = os.path.join(d, ".sempp-lock")
+        for _ in range(3000):  # until the process holds the directory's lock (60 s at most)
+            if os.path.exists(lock) and slurp(lock, "r").startswith(f"pid {proc.pid} "):
+                return
+            time.sleep(0.02)
+        self.fail(f"pid {proc.pid} did not lock {d}")
 
     def test_second_writer_stops_and_the_first_finishes_intact(self):
         d = self.out("race")
@@ -385,8 +390,11 @@ class OneWriter(Base):
 
     def test_a_killed_writer_leaves_no_stale_lock(self):
         d = self.out("killed")
-        first = self.start(d)
-        time.sleep(1.0)
+        first = self.start(d, subprocess.DEVNULL)
+        for _ in range(600):  # until it has written a checkpoint
+            if os.path.exists(os.path.join(d, "checkpoint", "state.ckpt")):
+                break
+            time.sleep(0.05)
         first.send_signal(signal.SIGKILL)
         first.wait()
         p = sempp("run", QUICK, "--out", d, *self.LONG, "--resume", check=False)
@@ -396,14 +404,10 @@ class OneWriter(Base):
     def test_an_ensemble_directory_has_one_writer(self):
         d = self.out("ensemble")
         first = subprocess.Popen([SEMPP, "ensemble", QUICK, "--out", d, "--replicas", "2", "--jobs", "1",
-                                  *self.LONG[2:]], text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                  *self.LONG[2:]], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                  start_new_session=True)  # its runs too are stopped at the end
         try:
-            lock = os.path.join(d, ".sempp-lock")
-            for _ in range(200):
-                if os.path.exists(lock) and slurp(lock, "r").startswith(f"pid {first.pid} "):
-                    break
-                time.sleep(0.02)
+            self.wait_for_lock(d, first)
             p = sempp("ensemble", QUICK, "--out", d, "--replicas", "2", "--resume", check=False)
             self.assertEqual(p.returncode, 2, p.stderr)
             self.assertIn(f"{d} is being written by pid {first.pid}", p.stderr)
