@@ -29,8 +29,6 @@ PhaseAction action_of(const std::string& name) {
   return PhaseAction::Rest;
 }
 
-}  // namespace
-
 // The cycle of [processes.cell_cycle]: parallel lists phases / actions / mean / sd / next.
 cell::CycleModel cell_cycle_model(const ProcessConfig& c) {
   const std::string where = "processes.cell_cycle";
@@ -57,6 +55,8 @@ cell::CycleModel cell_cycle_model(const ProcessConfig& c) {
   cell::validate(m, where);
   return m;
 }
+
+}  // namespace
 
 CycleSettings cell_cycle_settings(const ProcessConfig& c) {
   CycleSettings s;

@@ -7,12 +7,9 @@ namespace sempp {
 
 ProcessInfo cell_cycle_process_info();
 
-// The cycle model of a [processes.cell_cycle] table (validated, defaults filled): the parallel lists
-// phases / actions / mean / sd / next and start. InputError naming the key otherwise.
-cell::CycleModel cell_cycle_model(const ProcessConfig& c);
-
 // A [processes.cell_cycle] table (validated, defaults filled), as the native process and fix
-// sem/cycle read it. The defaults are the keys' (cell_cycle_process_info), none here.
+// sem/cycle read it: the cycle model from the parallel lists phases / actions / mean / sd / next
+// and start (InputError naming the key otherwise), and the scalar keys. The defaults are the keys' (cell_cycle_process_info), none here.
 struct CycleSettings {
   cell::CycleModel model;
   double swelling = 0.0;                // phi_s
