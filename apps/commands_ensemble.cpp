@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -23,6 +25,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/io/ensemble.hpp"
 #include "sempp/io/files.hpp"
@@ -54,7 +57,7 @@ struct Run {
   std::string rel;       // runs/<variation>/r<k>, in DIR
   std::string dir, log;  // DIR/rel, and DIR/rel.log
   std::vector<std::string> command;
-  std::string status = "pending";  // pending, running, finished, failed
+  std::string status = "pending";  // pending, running, finished, interrupted, failed
   bool kept = false;               // --resume: finished before, not rerun
   std::string failure;             // "exit 2", "signal 9 (Killed)", "cannot start: ..."
   double wall = 0;
@@ -158,9 +161,15 @@ pid_t spawn(const Run& r) {
   std::vector<char*> argv;
   for (const std::string& a : r.command) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // A process group of its own: a Ctrl-C reaches the ensemble only, which forwards it once.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (rc != 0) throw RuntimeError(std::strerror(rc));
   return pid;
 }
@@ -172,12 +181,18 @@ std::string exit_text(int status) {
   return "status " + std::to_string(status);
 }
 
-// Runs every run in `todo`, `jobs` at once; `done` is called as each ends.
-void run_all(const std::vector<Run*>& todo, int jobs, const std::function<void(Run&)>& done) {
+// Runs every run in `todo`, `jobs` at once; `done` is called as each ends. After a stop signal
+// no run starts, and each signal is forwarded to the runs going (the first stops them with a
+// checkpoint, a second at once); those that stop so are "interrupted".
+void run_all(const std::vector<Run*>& todo, int jobs, const std::atomic<int>& stop,
+             const std::function<void(Run&)>& done) {
   std::map<pid_t, std::pair<Run*, Clock::time_point>> running;
   std::size_t next = 0;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
+  int forwarded = 0;
+  while ((next < todo.size() && stop.load() == 0) || !running.empty()) {
+    for (; forwarded < stop_signals_received(); ++forwarded)
+      for (const auto& [pid, run] : running) ::kill(pid, stop.load());
+    while (next < todo.size() && stop.load() == 0 && static_cast<int>(running.size()) < jobs) {
       Run& r = *todo[next++];
       try {
         running[spawn(r)] = {&r, Clock::now()};
@@ -201,8 +216,9 @@ void run_all(const std::vector<Run*>& todo, int jobs, const std::function<void(R
     r.wall = std::chrono::duration<double>(Clock::now() - it->second.second).count();
     running.erase(it);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    r.status = ok ? "finished" : "failed";
-    if (!ok) r.failure = exit_text(status);
+    const bool interrupted = stop.load() != 0 && WIFEXITED(status) && WEXITSTATUS(status) == stopped_exit_code(stop.load());
+    r.status = ok ? "finished" : interrupted ? "interrupted" : "failed";
+    if (!ok && !interrupted) r.failure = exit_text(status);
     done(r);
   }
 }
@@ -306,13 +322,26 @@ void run_ensemble(const EnsembleOptions& o) {
     std::cout << "sempp: " << count(p.runs.size() - todo.size(), "finished run") << " kept\n";
   std::cout.flush();
   std::size_t ended = 0;
-  run_all(todo, p.jobs, [&](Run& r) {
+  const std::atomic<int>& stop = stop_on_signals(false);
+  run_all(todo, p.jobs, stop, [&](Run& r) {
     std::cout << "[" << ++ended << "/" << todo.size() << "] " << r.label() << " ";
     if (r.status == "finished") std::cout << "finished (" << seconds_text(r.wall) << ")\n";
+    else if (r.status == "interrupted") std::cout << "interrupted (" << seconds_text(r.wall) << ")\n";
     else std::cout << "failed (" << r.failure << ")" << (io::file_exists(r.log) ? ", see " + r.log : "") << "\n";
     std::cout.flush();
     save(false);
   });
+  if (stop.load() != 0) {  // the finished runs are kept, the others continue with --resume
+    save(false);
+    std::size_t finished = 0, interrupted = 0;
+    for (const Run& r : p.runs) {
+      finished += r.status == "finished" ? 1 : 0;
+      interrupted += r.status == "interrupted" ? 1 : 0;
+    }
+    std::cerr << "sempp: ensemble interrupted: " << finished << " finished, " << interrupted << " interrupted, "
+              << p.runs.size() - finished - interrupted << " not finished; the same command with --resume continues it\n";
+    throw CLI::RuntimeError(stopped_exit_code(stop.load()));
+  }
   save(true);
   write_summary(p);
 

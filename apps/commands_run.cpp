@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "sempp/core/error.hpp"
 #include "sempp/io/checkpoint.hpp"
 #include "sempp/forces/stability.hpp"
@@ -31,7 +32,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--force", opt->force, "Overwrite an existing run in the output directory");
   cmd->callback([opt, seed, seed_opt] {
     if (seed_opt->count() > 0) opt->seed = *seed;
-    io::run_scenario(*opt);
+    const std::atomic<int>& stop = stop_on_signals(true);
+    opt->stop = &stop;
+    if (io::run_scenario(*opt) == io::RunEnd::Interrupted) throw CLI::RuntimeError(stopped_exit_code(stop.load()));
     std::cout << "sempp: run finished, output in " << io::output_directory(*opt) << "\n";
   });
 }

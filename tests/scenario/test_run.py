@@ -412,8 +412,70 @@ class OneWriter(Base):
             self.assertEqual(p.returncode, 2, p.stderr)
             self.assertIn(f"{d} is being written by pid {first.pid}", p.stderr)
         finally:
-            os.killpg(first.pid, signal.SIGKILL)
+            first.send_signal(signal.SIGTERM)  # forwarded to its runs, which stop with a checkpoint
             first.wait()
+
+
+class Interrupt(Base):
+    """SIGINT and SIGTERM stop a run at a step it resumes exactly from: exit 130 / 143, a checkpoint,
+    frames/interrupted.vtp, the manifest's status "interrupted"; --resume then gives the files of an
+    uninterrupted run. An ensemble forwards the signal to its runs and marks them."""
+    LONG = Resume.LONG
+
+    def wait_until(self, d, proc, t):
+        """Until the run's observables reach time t (s)."""
+        path = os.path.join(d, "observables.csv")
+        for _ in range(6000):
+            if os.path.exists(path):
+                rows = slurp(path, "r").splitlines()
+                if len(rows) > 2 and float(rows[-1].split(",")[0]) > t:
+                    return
+            self.assertIsNone(proc.poll(), "the run ended before it could be stopped")
+            time.sleep(0.01)
+        self.fail(f"{d} did not reach t = {t} s")
+
+    def test_interrupted_run_resumes_to_the_uninterrupted_files(self):
+        full = self.out("full")
+        sempp("run", QUICK, "--out", full, *self.LONG, "--threads", "1")
+        for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+            cut = self.out(f"cut{code}")
+            proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", cut, *self.LONG, "--threads", "1"],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            self.wait_until(cut, proc, 6.0)
+            proc.send_signal(sig)
+            _, err = proc.communicate(timeout=60)
+            self.assertEqual(proc.returncode, code, err)
+            self.assertIn("interrupted at t = ", err)
+            m = json.loads(slurp(os.path.join(cut, "manifest.json"), "r"))
+            self.assertEqual(m["status"], "interrupted")
+            self.assertTrue(m["interruptions"][-1]["exact_resume"], m["interruptions"])
+            self.assertTrue(os.path.exists(os.path.join(cut, "frames", "interrupted.vtp")))
+            sempp("run", QUICK, "--out", cut, *self.LONG, "--resume", "--threads", "1")
+            for f in ("observables.csv", "cells.csv", "checkpoint/state.ckpt", "frames/trajectory.pvd"):
+                self.assertEqual(slurp(os.path.join(full, f)), slurp(os.path.join(cut, f)), (sig, f))
+            self.assertEqual(sorted(os.listdir(os.path.join(full, "frames"))),
+                             sorted(os.listdir(os.path.join(cut, "frames"))))
+            last = sorted(f for f in os.listdir(os.path.join(full, "frames")) if f.endswith(".vtp"))[-1]
+            self.assertEqual(slurp(os.path.join(full, "frames", last)), slurp(os.path.join(cut, "frames", last)))
+            self.assertEqual(json.loads(slurp(os.path.join(cut, "manifest.json"), "r"))["status"], "finished")
+
+    def test_an_ensemble_forwards_the_signal_and_resumes(self):
+        d = self.out("ensemble")
+        args = ["ensemble", QUICK, "--out", d, "--replicas", "3", "--jobs", "2", *self.LONG]
+        proc = subprocess.Popen([SEMPP, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.wait_until(os.path.join(d, "runs", "base", "r0"), proc, 6.0)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertIn("ensemble interrupted", err)
+        runs = json.loads(slurp(os.path.join(d, "ensemble.json"), "r"))["runs"]
+        self.assertEqual([r["status"] for r in runs], ["interrupted", "interrupted", "pending"])
+        for r in runs[:2]:
+            m = json.loads(slurp(os.path.join(d, r["dir"], "manifest.json"), "r"))
+            self.assertEqual(m["status"], "interrupted")
+        sempp(*args, "--resume")
+        runs = json.loads(slurp(os.path.join(d, "ensemble.json"), "r"))["runs"]
+        self.assertEqual([r["status"] for r in runs], ["finished"] * 3)
 
 
 class LammpsData(Base):

@@ -49,6 +49,8 @@ class RunOutput final : public RunObserver {
         if (manifest_.is_discarded()) manifest_ = {};
       }
       manifest_["resumed"].push_back(now_iso());
+      std::error_code ec;
+      fs::remove(path("frames/interrupted.vtp"), ec);
     } else {
       manifest_["started"] = now_iso();
       manifest_["stages"] = nlohmann::json::array();
@@ -196,6 +198,30 @@ class RunOutput final : public RunObserver {
                  duration_text(left).c_str());
   }
 
+  bool stop(const Simulation&, bool exact) override {
+    if (options_.stop == nullptr || options_.stop->load(std::memory_order_relaxed) == 0) return false;
+    if (!stop_seen_) {
+      stop_seen_ = Clock::now();
+      std::fprintf(stderr, "%ssempp: stopping at the next step the run can resume exactly from (at most %s; "
+                   "interrupt again to quit at once, without a checkpoint)\n",
+                   show_progress_ ? "\r\033[K" : "", duration_text(options_.stop_grace_seconds).c_str());
+    }
+    return exact || seconds_since(*stop_seen_) >= options_.stop_grace_seconds;
+  }
+
+  void stopped(const Simulation& sim, bool exact) override {
+    write_file_atomic(path("frames/interrupted.vtp"), vtp_frame(sim));
+    manifest_["status"] = "interrupted";
+    manifest_["interruptions"].push_back({{"at", now_iso()}, {"time", sim.engine().time()}, {"stage", sim.scenario().stages[sim.stage()].name},
+                                          {"exact_resume", exact}});
+    write_manifest();
+    std::fprintf(stderr, "%ssempp: interrupted at t = %s s (stage %s); checkpoint and frames/interrupted.vtp written; "
+                 "--resume continues it%s\n",
+                 show_progress_ ? "\r\033[K" : "", format_double(sim.engine().time()).c_str(),
+                 sim.scenario().stages[sim.stage()].name.c_str(),
+                 exact ? " exactly as if never stopped" : " (the last bits will differ from an uninterrupted run: no exact stop point came in time)");
+  }
+
   void finish() {
     observables_->flush();
     cells_->flush();
@@ -238,6 +264,7 @@ class RunOutput final : public RunObserver {
   std::vector<std::pair<double, std::string>> frames_;
   std::string last_frame_;
   bool show_progress_ = false;
+  std::optional<Clock::time_point> stop_seen_;
   Clock::time_point stage_clock_ = Clock::now(), last_print_{}, process_clock_ = Clock::now();
   double last_row_wall_ = 0.0;
   std::optional<std::uint64_t> last_row_step_;
@@ -290,7 +317,7 @@ std::string output_directory(const RunOptions& o) {
   return (fs::path("out") / fs::path(o.scenario_path).stem()).string();
 }
 
-void run_scenario(const RunOptions& options) {
+RunEnd run_scenario(const RunOptions& options) {
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit then fails the write with EFBIG, reported like a full disk
   std::vector<std::string> overrides = options.overrides;
   if (options.seed) overrides.push_back("system.seed=" + std::to_string(*options.seed));
@@ -333,7 +360,7 @@ void run_scenario(const RunOptions& options) {
   RunOutput out(dir, loaded, options, resume ? &*resume : nullptr, warnings);
   if (resume) out.mark_resumed_stage(sim.stage());
   try {
-    sim.run(out);
+    if (!sim.run(out)) return RunEnd::Interrupted;
   } catch (const GuardError& e) {  // Simulation::run wrote the state it stopped in as a frame
     const std::string message = std::string(e.what()) + "; final frame: " + out.last_frame();
     out.fail(message);
@@ -343,6 +370,7 @@ void run_scenario(const RunOptions& options) {
     throw;
   }
   out.finish();
+  return RunEnd::Finished;
 }
 
 }  // namespace sempp::io

@@ -7,6 +7,7 @@
 //   observables.csv   whole-system time series
 //   cells.csv         per-cell time series, long format
 //   checkpoint/       state.ckpt: the complete state, for --resume
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -30,11 +31,19 @@ struct RunOptions {
   bool resume = false;
   bool force = false;            // overwrite an existing run directory
   std::optional<bool> progress;  // default: when stderr is a terminal
+  // Non-zero (a signal's number, say) asks the run to stop: at the next step a resumed run
+  // repeats exactly (Simulation::run), or after stop_grace_seconds at the next step, with a
+  // checkpoint, frames/interrupted.vtp and the manifest's status "interrupted". The library
+  // installs no signal handler: the CLI's set this, a host such as Python sets it its own way.
+  const std::atomic<int>* stop = nullptr;
+  double stop_grace_seconds = 5.0;
 };
 
-// Runs to completion; throws InputError before any simulation work for bad input, RuntimeError
-// when the run cannot continue (the last checkpoint is kept).
-void run_scenario(const RunOptions& options);
+enum class RunEnd { Finished, Interrupted };
+
+// Runs to completion or to a requested stop; throws InputError before any simulation work for
+// bad input, RuntimeError when the run cannot continue (the last checkpoint is kept).
+RunEnd run_scenario(const RunOptions& options);
 
 // The simulation a scenario starts with, its [initial] checkpoint (a path relative to the scenario
 // file) loaded.

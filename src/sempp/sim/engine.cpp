@@ -153,6 +153,10 @@ void Engine::refresh_lists() {
 
 void Engine::compute_forces() {
   refresh_lists();
+  pair_forces();
+}
+
+void Engine::pair_forces() {
   sempp::compute_forces(elements, list_, force_field(), config_.box, force_, force_work_);
   if (has_external_force_)
     for (Slot i = 0; i < elements.slots(); ++i) force_[i] += elements.external_force[i];
@@ -184,10 +188,21 @@ double Engine::stable_time_step() {
 }
 
 void Engine::step() {
+  begin_step();
+  end_step();
+}
+
+bool Engine::begin_step() {
   killed_.clear();
   elements.advance_ramps(time(), killed_);
   for (Slot s : killed_) --cells[elements.cell[s]].elements;
-  compute_forces();
+  const std::size_t builds = list_.builds();
+  refresh_lists();
+  return list_.builds() != builds;
+}
+
+void Engine::end_step() {
+  pair_forces();
   const bool judge_moves = config_.max_step > 0.0;
   if (judge_moves) before_ = elements.position;  // the step-displacement guard compares with these
   const StepResult moved = brownian_step(elements, force_, config_.box, config_.noise, config_.sce_drag,

@@ -63,8 +63,14 @@ class Engine {
   // --- running ---
   // Throws GuardError when a position would become non-finite or an element moves more than
   // config().max_step, unless a fresh insertion explains the move (sim/guards.hpp); the state is
-  // then that after the step (non-finite moves not applied).
+  // then that after the step (non-finite moves not applied). step() = begin_step(), end_step().
   void step();
+  // The first half of a step: phi ramps to the step's time, then the lists refreshed for the
+  // current positions. True when that compacted, sorted and rebuilt them in full: the state is
+  // then the one a checkpoint saves (rebuild_now), so a run may stop here and resume exactly.
+  bool begin_step();
+  // The second half: forces, the Brownian step, the guards.
+  void end_step();
   // A step in which nothing moves (no forces, no noise); phi ramps follow the clock.
   void hold_step();
   void run(std::uint64_t steps);
@@ -111,6 +117,7 @@ class Engine {
  private:
   void refresh_lists();
   void full_rebuild();
+  void pair_forces();  // the forces for the current lists, external forces added
   void check_box() const;
   double smallest_r_eq() const;
 

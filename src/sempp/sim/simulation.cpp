@@ -214,7 +214,7 @@ void Simulation::apply_constraints() {
   }
 }
 
-void Simulation::run(RunObserver& observer) {
+bool Simulation::run(RunObserver& observer) {
   while (!finished()) {
     const StageDef& st = scenario_.stages[stage_];
     std::vector<Process*> active;
@@ -237,6 +237,7 @@ void Simulation::run(RunObserver& observer) {
     const OutputDef& out = scenario_.output;
     for (;;) {
       const std::uint64_t s = stage_step_;
+      bool checkpointed = false;
       if (!resumed_) {
         // Processes first (the last step of the stage included), so frames and tables show what
         // they computed for this step; the first step of a later stage is the state the previous
@@ -255,19 +256,40 @@ void Simulation::run(RunObserver& observer) {
         if (s > 0 && (s == n || due(st.checkpoint_interval.value_or(out.checkpoint_interval), s))) {
           engine_->rebuild_now();
           observer.checkpoint(*this);
+          checkpointed = true;
         }
       }
       resumed_ = false;
       if (s == n) break;
       if (st.mechanics) {
         try {
-          engine_->step();
+          const bool rebuilt = engine_->begin_step();
+          // Stopping after the ramps: a resumed run repeats them (they follow the clock) and, from
+          // lists just rebuilt in full, the rest of the step. After a checkpoint of this step and no
+          // rebuild, that checkpoint is the exact one (a new one would compact ramped-out slots).
+          if (observer.stop(*this, rebuilt || checkpointed)) {
+            if (rebuilt || !checkpointed) {
+              if (!rebuilt) engine_->rebuild_now();
+              observer.checkpoint(*this);
+            }
+            observer.stopped(*this, rebuilt || checkpointed);
+            return false;
+          }
+          engine_->end_step();
         } catch (const GuardError&) {
           observer.frame(*this);  // the state the guard stopped in, for inspection
           ++frames_;
           throw;
         }
       } else {
+        if (observer.stop(*this, checkpointed)) {
+          if (!checkpointed) {
+            engine_->rebuild_now();
+            observer.checkpoint(*this);
+          }
+          observer.stopped(*this, checkpointed);
+          return false;
+        }
         engine_->hold_step();
       }
       ++stage_step_;
@@ -277,6 +299,7 @@ void Simulation::run(RunObserver& observer) {
     ++stage_;
     stage_step_ = 0;
   }
+  return true;
 }
 
 Observation Simulation::observe() const {

@@ -7,6 +7,8 @@
 // engine step. Frames and observables are due at the first and last step of a stage and every
 // interval; checkpoints every interval and at the end of each stage. Before a checkpoint the
 // neighbour lists are rebuilt, so a run resumed from it repeats the uninterrupted run exactly.
+// The observer may stop the run once a step, between the two halves of the engine step
+// (RunObserver::stop).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,6 +34,12 @@ struct RunObserver {
   virtual void progress(const Simulation&) {}  // every step; cheap
   // Something a process found worth telling the user (a rupture, ...), at the current time.
   virtual void event(const Simulation&, const std::string& /*text*/) {}
+  // Polled once a step: true stops the run there, after a checkpoint (Simulation::run returns
+  // false). `exact`: a run resumed from that checkpoint repeats the uninterrupted run bit for bit
+  // (the lists were just rebuilt in full, or a checkpoint was due at this step anyway); elsewhere
+  // the checkpoint's own rebuild of the lists moves the last bits of what follows.
+  virtual bool stop(const Simulation&, bool /*exact*/) { return false; }
+  virtual void stopped(const Simulation&, bool /*exact*/) {}
 };
 
 class Simulation final : public ProcessContext {
@@ -55,8 +63,9 @@ class Simulation final : public ProcessContext {
   // True at the steps of the current stage that fall on `interval` (s); every step for 0.
   bool due_now(double interval) const override { return interval <= 0.0 || due(interval, stage_step_); }
 
-  // Runs to the end of the protocol (or from where a loaded state stopped).
-  void run(RunObserver& observer);
+  // Runs to the end of the protocol (or from where a loaded state stopped): true; false when the
+  // observer stopped it (RunObserver::stop).
+  bool run(RunObserver& observer);
 
   Observation observe() const;
 
