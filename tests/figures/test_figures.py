@@ -164,6 +164,63 @@ class Render(unittest.TestCase):
         self.assertIn("--frame must be in [0, 3]", self.render("--frame", "9", ok=False).stderr)
         p = subprocess.run([SEMPP, "render", self.tmp], text=True, capture_output=True)
         self.assertIn("holds no frames", p.stderr)
+        # Sections cut 3D frames only: refused on this 2D run, under both names.
+        self.assertIn("--section cuts 3D frames; this run is 2D", self.render("--section", "z=0", ok=False).stderr)
+        self.assertIn("--slab cuts 3D frames; this run is 2D", self.render("--slab", "-1e-6,1e-6", ok=False).stderr)
+
+
+class Render3D(unittest.TestCase):
+    """`sempp render` on a short migration_3d run (a substrate wall, polarity): views, formats,
+    sections, the movie message."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_3d.toml"), "--out", cls.run_dir,
+                        "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.2",
+                        "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def render(self, *args, ok=True):
+        p = subprocess.run([SEMPP, "render", self.run_dir, *args], text=True, capture_output=True)
+        self.assertEqual(p.returncode == 0, ok, p.stderr)
+        return p
+
+    def test_views_and_formats(self):
+        for view in ("top", "bottom", "front", "back", "left", "right", "iso"):
+            out = os.path.join(self.tmp, view + ".png")
+            self.render("--view", view, "--size", "200x160", "--out", out)
+            self.assertTrue(is_png(out), view)
+        out = os.path.join(self.tmp, "camera.png")
+        self.render("--azimuth", "30", "--elevation", "10", "--perspective", "--zoom", "1.5", "--center", "0,0,-5e-6",
+                    "--color", "polarity", "--out", out)
+        self.assertTrue(is_png(out))
+        for fmt, head in (("pdf", b"%PDF"), ("svg", b"<?xml")):
+            out = os.path.join(self.tmp, "frame." + fmt)
+            self.render("--section", "y=0:4e-6", "--out", out)  # the format from the extension
+            with open(out, "rb") as fh:
+                self.assertEqual(fh.read(len(head)), head, fmt)
+
+    def test_all_frames_and_the_movie_message(self):
+        d = os.path.join(self.tmp, "all")
+        p = self.render("--all", "--size", "120x120", "--view", "front", "--out", d)
+        self.assertEqual(sorted(f for f in os.listdir(d) if f.endswith(".png")),
+                         [f"frame_{k:06d}.png" for k in range(4)])
+        if shutil.which("ffmpeg"):
+            self.assertTrue(os.path.getsize(os.path.join(d, "movie.mp4")) > 0)
+        else:
+            self.assertIn("apt install ffmpeg", p.stderr)
+
+    def test_bad_requests_are_explained(self):
+        self.assertIn("--section expects AXIS=VALUE", self.render("--section", "w=1", ok=False).stderr)
+        self.assertIn("--center expects X,Y,Z", self.render("--center", "1,2", ok=False).stderr)
+        self.assertIn("needs the cell-cycle process", self.render("--color", "phase", ok=False).stderr)
+        self.assertIn("--slab is the old name of --section",
+                      self.render("--slab", "0,1e-6", "--section", "z=0", ok=False).stderr)
 
 
 

@@ -162,7 +162,7 @@ viz::Camera view(const std::string& name) {
 
 }  // namespace
 
-TEST(Camera, NamedViewsProjectTheAxesWhereExpected) {
+TEST(RenderCamera, NamedViewsProjectTheAxesWhereExpected) {
   // Per view: the world axes that point screen right, screen up and toward the camera.
   struct Case {
     const char* name;
@@ -188,7 +188,7 @@ TEST(Camera, NamedViewsProjectTheAxesWhereExpected) {
   }
 }
 
-TEST(Camera, IsoAndAzimuthElevation) {
+TEST(RenderCamera, IsoAndAzimuthElevation) {
   // iso: from +x, -y, +z, the three axes at 120 degrees on the screen; z straight up.
   const viz::Projection p = viz::make_projection(view("iso"), kCube, 400, 400);
   const double third = 1.0 / std::sqrt(3.0);
@@ -212,7 +212,7 @@ TEST(Camera, IsoAndAzimuthElevation) {
     }
 }
 
-TEST(Camera, TheBoxFitsTheImageZoomAndCentre) {
+TEST(RenderCamera, TheBoxFitsTheImageZoomAndCentre) {
   const viz::Bounds box{{-3e-6, -1e-6, 0}, {5e-6, 2e-6, 4e-6}};
   for (bool perspective : {false, true})
     for (const char* name : {"top", "front", "iso", "left"}) {
@@ -244,7 +244,7 @@ TEST(Camera, TheBoxFitsTheImageZoomAndCentre) {
   EXPECT_NEAR(q.y, 100, 1e-9);
 }
 
-TEST(Shading, LitCentreBrighterThanRimAndNeverAboveOne) {
+TEST(RenderShading, LitCentreBrighterThanRimAndNeverAboveOne) {
   const viz::Rgb base{0.2, 0.5, 0.8};
   const viz::Rgb centre = viz::shade(base, 0, 0, 1), rim = viz::shade(base, 1, 0, 0), dark = viz::shade(base, 0.6, -0.8, 0);
   EXPECT_GT(centre.g, rim.g);
@@ -265,13 +265,13 @@ TEST(Shading, LitCentreBrighterThanRimAndNeverAboveOne) {
   EXPECT_LT(lit.r, base.r + 0.01);
 }
 
-TEST(DepthOrder, FarToNearStable) {
+TEST(RenderDepthOrder, FarToNearStable) {
   const std::vector<double> depth{3, -1, 2, -1, 5, 0};
   EXPECT_EQ(viz::depth_order(depth, {0, 1, 2, 3, 4, 5}), (std::vector<std::size_t>{1, 3, 5, 2, 0, 4}));
   EXPECT_EQ(viz::depth_order(depth, {4, 3, 1}), (std::vector<std::size_t>{3, 1, 4}));
 }
 
-TEST(Section, ParsedAndFiltered) {
+TEST(RenderSection, ParsedAndFiltered) {
   viz::Section s = viz::parse_section("z=0:2e-6", 1e-6);
   EXPECT_EQ(s.axis, 2);
   EXPECT_DOUBLE_EQ(s.lo, -1e-6);
@@ -297,7 +297,7 @@ TEST(Section, ParsedAndFiltered) {
   EXPECT_EQ(viz::section_filter(f, std::nullopt).size(), 5u);
 }
 
-TEST(Palette, OkabeItoAndRamp) {
+TEST(RenderPalette, OkabeItoAndRamp) {
   auto expect = [](const viz::Rgb& c, int r, int g, int b) {
     EXPECT_NEAR(c.r * 255, r, 0.5);
     EXPECT_NEAR(c.g * 255, g, 0.5);
@@ -329,7 +329,7 @@ TEST(Palette, OkabeItoAndRamp) {
   EXPECT_FALSE(viz::color_by_name("rainbow"));
 }
 
-TEST(Legend, OneEntryPerCategoryInUse) {
+TEST(RenderLegend, OneEntryPerCategoryInUse) {
   io::Frame f = frame_of({{0, 0, 0, 3, 0, 0, 1, 1}, {1, 0, 0, 3, 0, 0, 1, 0}, {2, 0, 0, 5, 0, 0, 1, 0},
                           {0, 0, 0, 3, 1, 2, 1, 0}});  // the last one a nucleus: not listed
   f.fields["phase"] = {2, 2, 0, 2};

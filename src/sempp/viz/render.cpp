@@ -611,6 +611,31 @@ double key_width(cairo_t* cr, const std::vector<LegendEntry>& legend, const Colo
   return std::max(20 + 22 + 6 + text + 10, text_width(cr, title_of(c.info)) + 1.2 * font);
 }
 
+// A vertical colour bar, low at the bottom, outlined: the ramp, or polarity over [-p_max, p_max]
+// when p_max >= 0. The stops are the palettes' own anchors: the same piecewise-linear colours.
+void draw_gradient(cairo_t* cr, double x0, double y0, double w, double h, double p_max) {
+  cairo_pattern_t* gradient = cairo_pattern_create_linear(0, y0 + h, 0, y0);
+  if (p_max >= 0) {
+    for (double t : {0.0, 0.5, 1.0}) {
+      const Rgb k = polarity_color((2 * t - 1) * p_max, p_max);
+      cairo_pattern_add_color_stop_rgb(gradient, t, k.r, k.g, k.b);
+    }
+  } else {
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      const Rgb k = ramp_color(t);
+      cairo_pattern_add_color_stop_rgb(gradient, t, k.r, k.g, k.b);
+    }
+  }
+  cairo_set_source(cr, gradient);
+  cairo_rectangle(cr, x0, y0, w, h);
+  cairo_fill(cr);
+  cairo_pattern_destroy(gradient);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x0, y0, w, h);
+  cairo_stroke(cr);
+}
+
 void draw_key(cairo_t* cr, const std::vector<LegendEntry>& legend, const Coloring& c, const RenderOptions& o,
               double x_left, double font) {
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -633,26 +658,7 @@ void draw_key(cairo_t* cr, const std::vector<LegendEntry>& legend, const Colorin
     return;
   }
   const double x0 = x_left + 20, y0 = 2.5 * font, h = o.height - 5 * font, w = 22;
-  cairo_pattern_t* gradient = cairo_pattern_create_linear(0, y0 + h, 0, y0);  // bottom = low
-  if (o.color == ColorBy::Polarity) {
-    for (double t : {0.0, 0.5, 1.0}) {  // polarity_color is linear on each half
-      const Rgb k = polarity_color((2 * t - 1) * c.p_max, c.p_max);
-      cairo_pattern_add_color_stop_rgb(gradient, t, k.r, k.g, k.b);
-    }
-  } else {
-    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {  // the ramp's anchors: the same piecewise-linear colours
-      const Rgb k = ramp_color(t);
-      cairo_pattern_add_color_stop_rgb(gradient, t, k.r, k.g, k.b);
-    }
-  }
-  cairo_set_source(cr, gradient);
-  cairo_rectangle(cr, x0, y0, w, h);
-  cairo_fill(cr);
-  cairo_pattern_destroy(gradient);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x0, y0, w, h);
-  cairo_stroke(cr);
+  draw_gradient(cr, x0, y0, w, h, o.color == ColorBy::Polarity ? c.p_max : -1);
   for (double t : {0.0, 0.5, 1.0}) {
     const double y = y0 + h * (1 - t);
     cairo_move_to(cr, x0 + w, y);
@@ -669,19 +675,7 @@ void draw_key(cairo_t* cr, const std::vector<LegendEntry>& legend, const Colorin
 // The old 2D colour bar (kept as it was: no units, no middle tick).
 void draw_bar_2d(cairo_t* cr, const Coloring& c, const RenderOptions& o, int plot_width, double font) {
   const double x0 = plot_width + 20, y0 = 2.5 * font, h = o.height - 5 * font, w = 22;
-  cairo_pattern_t* gradient = cairo_pattern_create_linear(0, y0 + h, 0, y0);  // bottom = low
-  for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-    const Rgb k = ramp_color(t);
-    cairo_pattern_add_color_stop_rgb(gradient, t, k.r, k.g, k.b);
-  }
-  cairo_set_source(cr, gradient);
-  cairo_rectangle(cr, x0, y0, w, h);
-  cairo_fill(cr);
-  cairo_pattern_destroy(gradient);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x0, y0, w, h);
-  cairo_stroke(cr);
+  draw_gradient(cr, x0, y0, w, h, -1);
   char text[64];
   for (auto [v, y] : {std::pair{c.hi, y0 + 0.35 * font}, std::pair{c.lo, y0 + h + 0.35 * font}}) {
     std::snprintf(text, sizeof text, "%.3g", v);
