@@ -146,6 +146,7 @@ void run_render(const RenderCommand& c) {
   if (o.three_d && !c.no_walls)
     for (const WallDef& w : scenario.walls) every_wall.push_back({w.cylinder, w.axis, w.position, w.center, w.radius});
   scene.bounds = viz::fit_bounds(frames, r_max, every_wall);
+  if (o.three_d) scene.framed = viz::framed_points(frames, o.section, scene.bounds, every_wall), scene.margin = r_max;
 
   const fs::path out_dir = c.all ? (c.out.empty() ? dir / "render" : fs::path(c.out)) : fs::path();
   if (c.all) fs::create_directories(out_dir);

@@ -234,6 +234,10 @@ TEST(RenderCamera, TheBoxFitsTheImageZoomAndCentre) {
       }
       EXPECT_NEAR(edge, 0, 1e-6) << name << ": a corner touches the edge";
     }
+  // Fitted to points (grown by a margin) instead: the farthest one touches the edge.
+  const std::vector<Vec3> points{{0, 0, 0}, {2e-6, 0, 0}, {0, 0, 3e-6}};
+  const viz::Projection fp = viz::make_projection(view("front"), box, 300, 200, points, 1e-6);
+  EXPECT_NEAR(fp.scale, 100 / 3e-6, 1e-6 / 3e-6) << "box centre z = 2 um; the point z = 3 um, grown by 1 um, at the top";
   viz::Camera c = view("top");
   const double s1 = viz::make_projection(c, box, 300, 200).scale;
   c.zoom = 2, c.center = Vec3{1e-6, 1e-6, 0};
@@ -331,24 +335,25 @@ TEST(RenderPalette, OkabeItoAndRamp) {
 
 TEST(RenderLegend, OneEntryPerCategoryInUse) {
   io::Frame f = frame_of({{0, 0, 0, 3, 0, 0, 1, 1}, {1, 0, 0, 3, 0, 0, 1, 0}, {2, 0, 0, 5, 0, 0, 1, 0},
-                          {0, 0, 0, 3, 1, 2, 1, 0}});  // the last one a nucleus: not listed
+                          {0, 0, 0, 3, 1, 2, 1, 0}});  // the last one a nucleus: listed last
   f.fields["phase"] = {2, 2, 0, 2};
   viz::RenderOptions o;
   o.three_d = true;
   auto legend = viz::legend_entries(f, o);
-  ASSERT_EQ(legend.size(), 2u);
+  ASSERT_EQ(legend.size(), 3u);
+  EXPECT_EQ(legend[2].label, "nucleus");
   EXPECT_EQ(legend[0].label, "cell 3");
   EXPECT_EQ(legend[1].label, "cell 5");
   EXPECT_DOUBLE_EQ(legend[1].color.r, viz::category_color(5).r);
   o.color = viz::ColorBy::Phase;
   o.phase_names = {"G0", "I", "M1", "M2"};
   legend = viz::legend_entries(f, o);
-  ASSERT_EQ(legend.size(), 2u);
+  ASSERT_EQ(legend.size(), 3u);
   EXPECT_EQ(legend[0].label, "G0");
   EXPECT_EQ(legend[1].label, "M1");
   o.color = viz::ColorBy::Membrane;
   legend = viz::legend_entries(f, o);
-  ASSERT_EQ(legend.size(), 2u);
+  ASSERT_EQ(legend.size(), 3u);
   EXPECT_EQ(legend[0].label, "interior");
   EXPECT_EQ(legend[1].label, "membrane");
   o.color = viz::ColorBy::Phi;

@@ -112,7 +112,8 @@ Projected Projection::operator()(const Vec3& p) const {
   return {cx + scale * f * dot(d, right), cy - scale * f * dot(d, up), depth, f};
 }
 
-Projection make_projection(const Camera& camera, const Bounds& box, int width, int height) {
+Projection make_projection(const Camera& camera, const Bounds& box, int width, int height,
+                           const std::vector<Vec3>& points, double margin) {
   const double a = camera.azimuth * kPi / 180.0, e = std::clamp(camera.elevation, -90.0, 90.0) * kPi / 180.0;
   Projection p;
   p.toward = {std::sin(a) * std::cos(e), -std::cos(a) * std::cos(e), std::sin(e)};
@@ -122,16 +123,18 @@ Projection make_projection(const Camera& camera, const Bounds& box, int width, i
   p.cx = 0.5 * width, p.cy = 0.5 * height;
   const double radius = 0.5 * norm(box.hi - box.lo);
   p.distance = camera.perspective ? std::max(radius, 1e-12) / std::sin(0.5 * kFov) : 0.0;
-  // The largest scale at which every corner of the box lies in the image.
+  // The largest scale at which every corner of the box (or every point, grown) lies in the image.
   double s = 1e300;
   p.scale = 1.0;
-  for (int c = 0; c < 8; ++c) {
-    const Vec3 q{c & 1 ? box.hi.x : box.lo.x, c & 2 ? box.hi.y : box.lo.y, c & 4 ? box.hi.z : box.lo.z};
+  auto fit = [&](const Vec3& q, double grow) {
     const Projected r = p(q);
-    const double dx = std::abs(r.x - p.cx), dy = std::abs(r.y - p.cy);  // at scale 1
+    const double dx = std::abs(r.x - p.cx) + grow * r.factor, dy = std::abs(r.y - p.cy) + grow * r.factor;  // at scale 1
     if (dx > 0) s = std::min(s, 0.5 * width / dx);
     if (dy > 0) s = std::min(s, 0.5 * height / dy);
-  }
+  };
+  if (points.empty())
+    for (int c = 0; c < 8; ++c) fit({c & 1 ? box.hi.x : box.lo.x, c & 2 ? box.hi.y : box.lo.y, c & 4 ? box.hi.z : box.lo.z}, 0);
+  for (const Vec3& q : points) fit(q, margin);
   p.scale = (s < 1e300 ? s : 1.0) * camera.zoom;
   return p;
 }
@@ -234,6 +237,31 @@ Bounds fit_bounds(const std::vector<io::Frame>& frames, double margin, const std
       if (a != w.axis) b.lo[a] = std::min(b.lo[a], w.center[a] - w.radius), b.hi[a] = std::max(b.hi[a], w.center[a] + w.radius);
   }
   return b;
+}
+
+std::vector<Vec3> framed_points(const std::vector<io::Frame>& frames, const std::optional<Section>& section,
+                                const Bounds& box, const std::vector<WallShape>& walls) {
+  std::vector<Vec3> out;
+  for (const auto& f : frames)
+    for (const Vec3& p : f.points)
+      if (!section || section->contains(p)) out.push_back(p);
+  const Vec3 mid = 0.5 * (box.lo + box.hi);
+  for (const WallShape& w : walls) {
+    if (!w.cylinder) {
+      Vec3 q = mid;
+      q[w.axis] = w.position;
+      out.push_back(q);
+      continue;
+    }
+    const int u = (w.axis + 1) % 3, v = (w.axis + 2) % 3;
+    for (int k = 0; k < 4; ++k) {
+      Vec3 q = w.center;
+      q[w.axis] = mid[w.axis];
+      (k < 2 ? q[u] : q[v]) += (k % 2 ? 1 : -1) * w.radius;
+      out.push_back(q);
+    }
+  }
+  return out;
 }
 
 std::pair<double, double> to_pixel(const View& view, int width, int height, double x, double y) {
@@ -352,8 +380,11 @@ std::vector<LegendEntry> legend_entries(const io::Frame& frame, const RenderOpti
   const auto& value = frame.field(info.field);
   const auto& kind = frame.field("kind");
   std::set<long> present;
-  for (std::size_t k : section_filter(frame, o.three_d ? o.section : std::nullopt))
+  bool nuclei = false;
+  for (std::size_t k : section_filter(frame, o.three_d ? o.section : std::nullopt)) {
     if (kind[k] == 0) present.insert(std::lround(value[k]));
+    nuclei = nuclei || kind[k] == 1;
+  }
   const Palette palette = palette_of(o);
   char text[96];
   switch (o.color) {
@@ -392,6 +423,7 @@ std::vector<LegendEntry> legend_entries(const io::Frame& frame, const RenderOpti
       for (long m : present) out.push_back({membrane_color(m > 0), m > 0 ? "membrane" : "interior"});
       break;
   }
+  if (nuclei) out.push_back({{0.55, 0.05, 0.10}, "nucleus"});  // kNucleus
   return out;
 }
 
@@ -742,7 +774,7 @@ void render(const io::Frame& frame, const RenderOptions& o, const Scene& scene, 
     scale = std::min(plot_width / (view.xmax - view.xmin), o.height / (view.ymax - view.ymin));
     span = view.xmax - view.xmin;
   } else {
-    const Projection proj = make_projection(o.camera, scene.bounds, plot_width, o.height);
+    const Projection proj = make_projection(o.camera, scene.bounds, plot_width, o.height, scene.framed, scene.margin);
     std::vector<Projected> at(frame.points.size());
     std::vector<double> depth(frame.points.size());
     const std::vector<std::size_t> keep = section_filter(frame, o.section);

@@ -86,9 +86,11 @@ struct Projection {
   Projected operator()(const Vec3& p) const;
 };
 
-// The camera's projection for an image of width x height pixels, scaled so that the box fits
-// (times the camera's zoom).
-Projection make_projection(const Camera& camera, const Bounds& box, int width, int height);
+// The camera's projection for an image of width x height pixels, centred on the box (or the
+// camera's centre) and scaled so that the box fits, times the camera's zoom. With `points`, those
+// points grown by `margin` (m) fit instead of the box's corners: a tighter frame from oblique views.
+Projection make_projection(const Camera& camera, const Bounds& box, int width, int height,
+                           const std::vector<Vec3>& points = {}, double margin = 0);
 
 // The lit colour of a sphere's surface point with unit normal n in camera coordinates (x right,
 // y up, z toward the viewer): ambient + diffuse (light from the upper left front) + a little
@@ -158,11 +160,19 @@ Bounds fit_bounds(const std::vector<io::Frame>& frames, double margin, const std
 std::pair<double, double> to_pixel(const View& view, int width, int height, double x, double y);
 
 // What a frame is drawn in: the view (2D) or the box the camera frames (3D), and the walls.
+// `framed`: 3D, the points the camera fits (with `margin`); empty: the box's corners.
 struct Scene {
   View view;
   Bounds bounds;
   std::vector<WallShape> walls;
+  std::vector<Vec3> framed;
+  double margin = 0;
 };
+
+// The points a 3D camera frames for these frames: their elements (within the section) and a
+// point on each wall near the box centre (so that a substrate stays in the picture).
+std::vector<Vec3> framed_points(const std::vector<io::Frame>& frames, const std::optional<Section>& section,
+                                const Bounds& box, const std::vector<WallShape>& walls);
 
 // Draws the frame into an image file of the options' format; throws RuntimeError when a needed
 // field is missing or the file cannot be written, InputError for a section on a 2D frame.
