@@ -1,4 +1,5 @@
-// Rendering a frame of 100,000 elements (issue target: under a second), 2D and 3D.
+// Rendering a frame of 100,000 elements at 1024 x 1024 (issue #26 target: under 0.5 s on one core),
+// 2D and 3D (default iso camera, shaded spheres).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

@@ -487,7 +487,34 @@ void raster_spheres(cairo_surface_t* image, const io::Frame& frame, const Render
   auto* pixels = reinterpret_cast<std::uint32_t*>(cairo_image_surface_get_data(image));
   std::vector<float> zbuf(static_cast<std::size_t>(w) * h, -std::numeric_limits<float>::infinity());
   const auto& kind = frame.field("kind");
-  for (std::size_t k : order) {
+  // Occlusion culling: near to far, the depth of the spheres' inner pixels (rims left out, so
+  // that what shows through an anti-aliased rim is kept); a sphere nearest at no pixel is hidden.
+  std::vector<std::size_t> visible;
+  visible.reserve(order.size());
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const std::size_t k = *it;
+    const Projected& p = at[k];
+    const double rw = element_radius(frame, o, k), r = std::max(0.75, rw * proj.scale * p.factor);
+    const double inner = r - 0.5, inner2 = inner * inner, inv_r2 = 1.0 / (r * r);
+    bool shows = inner <= 0.5;  // tiny spheres: kept
+    const int y0 = std::max(0, static_cast<int>(std::ceil(p.y - inner - 0.5))), y1 = std::min(h - 1, static_cast<int>(p.y + inner));
+    for (int y = y0; y <= y1 && inner > 0.5; ++y) {
+      const double dy = y + 0.5 - p.y, rest = inner2 - dy * dy;
+      if (rest < 0) continue;
+      const double half = std::sqrt(rest);
+      const int x0 = std::max(0, static_cast<int>(std::ceil(p.x - half - 0.5))), x1 = std::min(w - 1, static_cast<int>(p.x + half - 0.5));
+      float* zrow = zbuf.data() + static_cast<std::size_t>(y) * w;
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = x + 0.5 - p.x;
+        const float z = static_cast<float>(p.depth + rw * std::sqrt(std::max(0.0, 1.0 - (dx * dx + dy * dy) * inv_r2)));
+        if (z > zrow[x]) zrow[x] = z, shows = true;
+      }
+    }
+    if (shows || y0 > y1) visible.push_back(k);  // off-image spheres cost nothing further
+  }
+  std::reverse(visible.begin(), visible.end());
+  std::fill(zbuf.begin(), zbuf.end(), -std::numeric_limits<float>::infinity());
+  for (std::size_t k : visible) {
     const Projected& p = at[k];
     const double rw = element_radius(frame, o, k);
     const double r = std::max(0.75, rw * proj.scale * p.factor);
