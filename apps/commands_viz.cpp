@@ -203,7 +203,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--elevation", c->elevation, "3D: camera elevation in degrees above the xy plane (90: top)");
   cmd->add_flag("--perspective", c->perspective, "3D: perspective projection (default orthographic)");
   cmd->add_option("--center", c->center, "3D: point X,Y,Z (m) at the image centre (default: the frames' box centre)");
-  cmd->add_option("--zoom", c->zoom, "3D: magnification about the centre (default 1: the box fills the image)");
+  cmd->add_option("--zoom", c->zoom, "3D: magnification about the centre (default 1: the rendered frames' elements fill the image)");
   cmd->add_option("--section", c->section,
                   "3D: only the elements within a slab AXIS=VALUE[:THICKNESS] (m; default thickness 2 r_eq), e.g. "
                   "z=0:2e-6");
