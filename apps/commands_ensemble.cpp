@@ -29,6 +29,7 @@
 #include "sempp/core/error.hpp"
 #include "sempp/io/ensemble.hpp"
 #include "sempp/io/files.hpp"
+#include "sempp/io/run.hpp"
 #include "sempp/io/scenario_file.hpp"
 
 extern char** environ;
@@ -128,8 +129,7 @@ Plan make_plan(const EnsembleOptions& o) {
   const auto max_seed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
   if (p.base_seed > max_seed - static_cast<std::uint64_t>(p.spec.replicas - 1))
     throw InputError("--seed: base + replicas - 1 must stay below 2^63 (got " + std::to_string(p.base_seed) + ")");
-  if (o.jobs && *o.jobs < 1) throw InputError("--jobs must be >= 1 (got " + std::to_string(*o.jobs) + ")");
-  p.jobs = o.jobs.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  p.jobs = io::checked_thread_count(o.jobs.value_or(0), "--jobs");
   p.out = o.out.empty() ? (fs::path("out") / (fs::path(o.file).stem().string() + "-ensemble")).string() : o.out;
   if (!o.resume && (fs::exists(fs::path(p.out) / "ensemble.json") || fs::exists(fs::path(p.out) / "runs")))
     throw InputError("output directory " + p.out + " already holds an ensemble: use --resume to complete it, or remove it");
@@ -364,7 +364,7 @@ void run_ensemble(const EnsembleOptions& o) {
 void add_ensemble_command(CLI::App& app) {
   auto o = std::make_shared<EnsembleOptions>();
   auto replicas = std::make_shared<int>(1);
-  auto seed = std::make_shared<std::uint64_t>(0);
+  auto seed = std::make_shared<std::int64_t>(0);  // signed: "-1" is refused, not wrapped
   auto jobs = std::make_shared<int>(1);
   CLI::App* cmd = app.add_subcommand(
       "ensemble", "Run replicas of a scenario (seeds base + 0, 1, ...) for every combination of varied values");
@@ -375,14 +375,15 @@ void add_ensemble_command(CLI::App& app) {
                   "Vary a key: KEY.PATH=V1,V2,... (repeatable: every combination); replaces ensemble.vary of the file")
       ->take_all();
   cmd->add_option("--out", o->out, "Output directory (default: out/<file stem>-ensemble)");
-  auto* jobs_opt = cmd->add_option("--jobs", *jobs, "Runs at once, one thread each (default: all cores)");
-  auto* seed_opt = cmd->add_option("--seed", *seed, "Base seed, replica k gets base + k (default: system.seed)");
+  auto* jobs_opt = cmd->add_option("--jobs", *jobs, "Runs at once, one thread each, at most the CPUs this process may use (default and 0: all of them)");
+  auto* seed_opt = cmd->add_option("--seed", *seed, "Base seed, replica k gets base + k (default: system.seed)")
+                        ->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", o->sets, "Override a value in every run: KEY.PATH=VALUE (repeatable)")->take_all();
   cmd->add_flag("--resume", o->resume, "Keep the finished runs in the output directory, continue or redo the others");
   cmd->callback([o, replicas, replicas_opt, seed, seed_opt, jobs, jobs_opt] {
     if (replicas_opt->count() > 0) o->replicas = *replicas;
     if (jobs_opt->count() > 0) o->jobs = *jobs;
-    if (seed_opt->count() > 0) o->seed = *seed;
+    if (seed_opt->count() > 0) o->seed = static_cast<std::uint64_t>(*seed);
     run_ensemble(*o);
   });
 }

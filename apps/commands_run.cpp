@@ -1,5 +1,6 @@
 // `sempp run`, `sempp check`, `sempp schema` and `sempp lammps-data`: scenario files (`sempp ensemble`:
 // commands_ensemble.cpp).
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -13,6 +14,7 @@
 #include "sempp/io/lammps_data.hpp"
 #include "sempp/io/run.hpp"
 #include "sempp/io/scenario_file.hpp"
+#include "sempp/sim/memory_estimate.hpp"
 #include "sempp/sim/schema.hpp"
 #include "sempp/sim/simulation.hpp"
 
@@ -20,22 +22,29 @@ namespace sempp::cli {
 
 void add_run_command(CLI::App& app) {
   auto opt = std::make_shared<io::RunOptions>();
-  auto seed = std::make_shared<std::uint64_t>(0);
+  auto seed = std::make_shared<std::int64_t>(0);  // signed: "-1" is refused, not wrapped
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario file; writes frames, tables and checkpoints");
   cmd->add_option("file", opt->scenario_path, "Scenario file (TOML)")->required();
   cmd->add_option("--out", opt->out_dir, "Output directory (default: out/<file stem>)");
-  cmd->add_option("--threads", opt->threads, "Threads (default: all cores)");
-  auto* seed_opt = cmd->add_option("--seed", *seed, "Seed, overrides system.seed");
+  cmd->add_option("--threads", opt->threads, "Threads, at most the CPUs this process may use (default and 0: all of them)");
+  auto* seed_opt = cmd->add_option("--seed", *seed, "Seed, overrides system.seed")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", opt->overrides, "Override a value: KEY.PATH=VALUE (repeatable), e.g. stages.relax.dt=1e-4")
       ->take_all();
   cmd->add_flag("--resume", opt->resume, "Continue the run in the output directory from its last checkpoint");
   cmd->add_flag("--force", opt->force, "Overwrite an existing run in the output directory");
+  cmd->add_option("--progress", opt->progress_seconds,
+                  "Seconds between progress lines when stderr is not a terminal (default 30; 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", opt->quiet, "No progress, stage lines or summary (warnings and errors still shown)");
   cmd->callback([opt, seed, seed_opt] {
-    if (seed_opt->count() > 0) opt->seed = *seed;
+    if (seed_opt->count() > 0) opt->seed = static_cast<std::uint64_t>(*seed);
     const std::atomic<int>& stop = stop_on_signals(true);
     opt->stop = &stop;
-    if (io::run_scenario(*opt) == io::RunEnd::Interrupted) throw CLI::RuntimeError(stopped_exit_code(stop.load()));
-    std::cout << "sempp: run finished, output in " << io::output_directory(*opt) << "\n";
+    const io::RunSummary summary = io::run_scenario(*opt);
+    if (summary.end == io::RunSummary::End::Interrupted) throw CLI::RuntimeError(stopped_exit_code(stop.load()));
+    std::cout << "sempp: run finished";
+    if (!opt->quiet) std::cout << " (" << summary.text() << ")";
+    std::cout << ", output in " << io::output_directory(*opt) << "\n";
   });
 }
 
@@ -50,11 +59,13 @@ void add_check_command(CLI::App& app) {
     const Scenario& s = loaded.scenario;
     std::vector<potentials::ScaledParams> scaled;
     const EngineConfig cfg = engine_config(s, scaled);
+    MemoryEstimate memory;
+    std::vector<std::string> warnings = io::check_memory(loaded, *file, &memory);  // before allocating
     const auto simulation = io::make_simulation(loaded, *file);
     Simulation& sim = *simulation;
     // The first stage's walls and processes and every stage's time step, before anything is
     // reported valid.
-    const std::vector<std::string> warnings = sim.check_start();
+    for (std::string& w : sim.check_start()) warnings.push_back(std::move(w));
     for (const std::string& w : warnings) std::cerr << "sempp: warning: " << w << "\n";
     const io::EnsembleSpec ensemble = io::ensemble_spec(loaded.resolved, std::nullopt, {});
     const std::vector<io::Variation> variations = io::cartesian_product(ensemble.vary);
@@ -75,6 +86,10 @@ void add_check_command(CLI::App& app) {
     std::cout << "\nneighbour lists: skin = " << format_double(cfg.skin) << " m\n";
     std::cout << "initial state: " << sim.engine().cells.size() << " cells, " << sim.engine().elements.live()
               << " elements\n";
+    char peak[96];
+    std::snprintf(peak, sizeof peak, "%.3g GB for %.4g elements and %.4g cells", memory.bytes / 1e9, memory.elements, memory.cells);
+    std::cout << "peak memory (estimate, docs/hardening.md): " << peak
+              << (memory.bounded ? " at most\n" : " expected at the end of its cell cycle stages: divisions are random, this bounds nothing\n");
     const double bound = sim.engine().stable_time_step();
     std::cout << "stability bound of the initial state (noise-free Euler, docs/model.md): dt < "
               << format_double(bound) << " s\n";

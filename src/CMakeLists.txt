@@ -28,6 +28,7 @@ add_library(sempp
   sempp/sim/processes/cell_cycle.cpp
   sempp/sim/processes/juxtacrine.cpp
   sempp/sim/processes/creep.cpp
+  sempp/sim/memory_estimate.cpp
   sempp/sim/simulation.cpp
 )
 target_include_directories(sempp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

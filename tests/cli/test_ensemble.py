@@ -118,7 +118,7 @@ class TwoVariations(Base):
         self.assertNotIn("run finished, output in", self.proc.stdout)  # the runs' own output goes to their logs
         self.assertEqual(self.proc.stderr, "")
         log = slurp(os.path.join(self.out, "runs", "inter_strength=0.2", "r1.log"), "r")
-        self.assertIn("run finished, output in", log)
+        self.assertRegex(log, r"run finished \(.* steps, .*\), output in ")
 
     def test_ensemble_json_records_runs_seeds_and_commands(self):
         e = read_json(os.path.join(self.out, "ensemble.json"))
@@ -275,7 +275,8 @@ class BadInput(Base):
 
     def test_bad_options(self):
         self.expect_refused("--replicas", "0", needles=["--replicas must be >= 1"])
-        self.expect_refused("--jobs", "0", needles=["--jobs must be >= 1"])
+        self.expect_refused("--jobs", "-1", needles=["--jobs must be >= 0 (0: every usable CPU"])
+        self.expect_refused("--jobs", "1000", needles=["--jobs 1000: this process may use"])
         self.expect_refused("--set", "system.dimenson=3", needles=["system.dimenson: unknown key"])
 
     def test_an_existing_ensemble_needs_resume(self):
@@ -330,29 +331,39 @@ class Resume(Base):
 
 class Failures(Base):
     def test_a_failing_run_leaves_the_others_and_a_summary(self):
-        # A sweep of the floor's height: at 2 um the floor cuts through the cells, and those runs
-        # stop at their start, as `sempp run` does.
-        f = self.write("floor.toml", TINY + '[walls.floor]\naxis = "y"\nposition = -3e-5\nside = "above"\n')
+        # A sweep of the step guard: at 1e-6 r_eq every thermal step exceeds it, so those runs stop
+        # at their first step (exit 1), which no check before the run can foresee.
+        f = self.write("guard.toml", TINY)
         out = self.path("e")
-        p = sempp("ensemble", f, "--out", out, "--replicas", "2", "--vary", "walls.floor.position=-3e-5,2e-6",
+        p = sempp("ensemble", f, "--out", out, "--replicas", "2", "--vary", "system.max_step_displacement=0.5,1e-6",
                   check=False)
         self.assertEqual(p.returncode, 1, p.stderr)
         failed = [line for line in p.stdout.splitlines() if "failed" in line]
         self.assertEqual(len(failed), 2, p.stdout)
         for line in failed:
-            self.assertRegex(line, r"^\[\d/4\] position=2e-6 r[01] failed \(exit 2\), see .*position=2e-6/r[01]\.log$")
+            self.assertRegex(line, r"^\[\d/4\] max_step_displacement=1e-6 r[01] failed \(exit 1\), see "
+                                   r".*max_step_displacement=1e-6/r[01]\.log$")
         self.assertEqual(len([line for line in p.stdout.splitlines() if line.endswith(" s)")]), 2)
-        self.assertIn("position=2e-6 r0: exit 2", p.stderr)
-        self.assertIn("position=2e-6 r1: exit 2", p.stderr)
-        self.assertIn("wrong side of the wall", p.stderr)
+        self.assertIn("max_step_displacement=1e-6 r0: exit 1", p.stderr)
+        self.assertIn("max_step_displacement=1e-6 r1: exit 1", p.stderr)
+        self.assertIn("more than the largest step allowed", p.stderr)
         self.assertIn("2 of 4 runs failed", p.stderr.splitlines()[-1])
         header, rows = read_csv(os.path.join(out, "summary.csv"))
-        self.assertEqual(header[:3], ["walls.floor.position", "replicas", "time"])
+        self.assertEqual(header[:3], ["system.max_step_displacement", "replicas", "time"])
         self.assertEqual(len(rows), 5)
-        self.assertTrue(all(r[0] == "-3e-5" and r[1] == "2" for r in rows))
+        self.assertTrue(all(r[0] == "0.5" and r[1] == "2" for r in rows))
         status = {(r["variation"], r["replica"]): r["status"] for r in read_json(os.path.join(out, "ensemble.json"))["runs"]}
-        self.assertEqual(status, {("position=-3e-5", 0): "finished", ("position=-3e-5", 1): "finished",
-                                  ("position=2e-6", 0): "failed", ("position=2e-6", 1): "failed"})
+        self.assertEqual(status, {("max_step_displacement=0.5", 0): "finished", ("max_step_displacement=0.5", 1): "finished",
+                                  ("max_step_displacement=1e-6", 0): "failed", ("max_step_displacement=1e-6", 1): "failed"})
+
+    def test_a_variation_whose_start_would_fail_is_refused_before_any_run(self):
+        # At 2 um the floor cuts through the cells: refused when planned, as `sempp run` refuses it.
+        f = self.write("floor.toml", TINY + '[walls.floor]\naxis = "y"\nposition = -3e-5\nside = "above"\n')
+        out = self.path("never")
+        p = sempp("ensemble", f, "--out", out, "--vary", "walls.floor.position=-3e-5,2e-6", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("variation position=2e-6: walls.floor: 26 elements are on the wrong side", p.stderr)
+        self.assertFalse(os.path.exists(out), "no output directory for refused input")
 
 
 if __name__ == "__main__":

@@ -138,7 +138,7 @@ def checkpoint_of(version, meta, state):
 class CraftedCheckpoint(Base):
     # One element that nothing moves (no noise, no partner): its position is known to the bit.
     STILL = ('[system]\ndimension = 2\ntemperature = 0.0\n[cell_types.cell]\nelements = 20\n'
-             '[[cells]]\ncenter = ["-9.5 um", "3 um"]\nshape = "grow"\n'
+             '[[cells]]\ncenter = ["-9.5 um", "3 um"]\nshape = "element"\n'
              '[[stages]]\nname = "a"\nduration = 0.5\ndt = 1e-3\n[output]\ncheckpoint_interval = 0.1\n')
 
     def test_nan_position_in_a_checkpoint_with_a_valid_checksum_is_rejected(self):
@@ -185,7 +185,7 @@ class CraftedCheckpoint(Base):
 
 class Coincident(Base):
     TWO = ('[system]\ndimension = 2\ntemperature = 0.0\n[cell_types.cell]\nelements = 20\n'
-           '[[cells]]\ncenter = [0.0, 0.0]\nshape = "grow"\n[[cells]]\ncenter = [0.0, 0.0]\nshape = "grow"\n'
+           '[[cells]]\ncenter = [0.0, 0.0]\nshape = "element"\n[[cells]]\ncenter = [0.0, 0.0]\nshape = "element"\n'
            '[[stages]]\nname = "a"\nduration = 0.01\ndt = 1e-3\n')
 
     def test_two_fully_polymerized_elements_at_one_position_are_warned(self):

@@ -174,6 +174,21 @@ class Outputs(Base):
         self.assertIn("ETA", text)
         self.assertIn("done:", text)
 
+    def test_progress_lines_in_a_log_and_the_summary(self):
+        long = [*SHORT, "--set", "stages.adhere.duration=40", "--threads", "1"]
+        p = sempp("run", QUICK, "--out", self.out("log"), *long, "--progress", "0.2")
+        lines = p.stderr.splitlines()
+        self.assertGreaterEqual(len(lines), 2, p.stderr)  # one line every 0.2 s of a run over a second
+        for line in lines:
+            self.assertRegex(line, r"^\[[12]/2 (grow|adhere)\] t = .* s of .* s \| [0-9.]+ % of the run \| \d+ cells, "
+                                   r"\d+ elements \| .* element-steps/s \| ETA ")
+        self.assertNotIn("\r", p.stderr)
+        self.assertRegex(p.stdout, r"^sempp: run finished \(\d+s, 42000 steps, .* element-steps/s, \d+ frames, "
+                                   r"[0-9.]+ MB written, 0 warnings\), output in ")
+        q = sempp("run", QUICK, "--out", self.out("quiet"), *long, "--progress", "0.2", "--quiet")
+        self.assertEqual(q.stderr, "")
+        self.assertEqual(q.stdout, f"sempp: run finished, output in {self.out('quiet')}\n")
+
     def test_existing_run_needs_force_or_resume(self):
         d = self.out()
         sempp("run", QUICK, "--out", d, *SHORT)
@@ -616,6 +631,58 @@ class BadInput(Base):
                           args=("--set", "stages.grow.dt=1e-4"))
         self.expect_error(self.BASE, "system.dimenson: unknown key", args=("--set", "system.dimenson=3"))
         self.expect_error(self.BASE, "stages[0].dt: must be > 0", args=("--set", "stages.relax.dt=0"))
+        # An error about an overridden value names the --set, not a line of the file.
+        p = sempp("check", self.write("case.toml", self.BASE), "--set", "stages.relax.dt=0", check=False)
+        self.assertTrue(p.stderr.startswith("sempp: error: --set stages.relax.dt=0: stages[0].dt:"), p.stderr)
+        p = sempp("check", self.write("case.toml", self.BASE), "--set", "system.seed=many", check=False)
+        self.assertIn("--set system.seed=many: system.seed: expected an integer", p.stderr)
+
+    def test_a_tiny_dt_is_refused_not_run_forever(self):
+        self.expect_error(self.BASE, "--set stages.relax.dt=1e-30: stages[0].dt: gives 1e+28 steps",
+                          "dt is far too small", args=("--set", "stages.relax.dt=1e-30"))
+
+    def test_command_line_numbers(self):
+        f = self.write("case.toml", self.BASE)
+        for args, needle in ((["--seed", "-1"], "--seed"), (["--threads", "-1"], "--threads must be >= 0"),
+                             (["--threads", "1000"], "--threads 1000: this process may use")):
+            p = sempp("run", f, "--out", self.out("never"), *args, check=False)
+            self.assertNotEqual(p.returncode, 0, args)
+            self.assertIn(needle, p.stderr, args)
+            self.assertNotIn("base.toml", p.stderr)
+            self.assertFalse(os.path.exists(self.out("never")))
+        p = sempp("ensemble", f, "--out", self.out("never"), "--jobs", "1000", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--jobs 1000: this process may use", p.stderr)
+        sempp("run", f, "--out", self.out("all"), "--threads", "0")  # 0: every usable CPU, as for --jobs
+        self.assertEqual(json.loads(slurp(os.path.join(self.out("all"), "manifest.json"), "r"))["threads"],
+                         len(os.sched_getaffinity(0)))
+
+    def test_accepted_but_wrong_inputs_are_refused(self):
+        grow = self.BASE.replace("center = [0.0, 0.0]\n", 'center = [0.0, 0.0]\nshape = "grow"\n')
+        self.expect_error(grow, 'cells[0].shape: "grow" starts the cell as one element', 'no stage runs "growth"')
+        cycle = self.BASE + 'processes = ["cell_cycle"]\n'
+        self.expect_error(cycle, 'stages.relax.processes: "cell_cycle" divides nuclei, and cell 0 (type cell) has none')
+        # A 3D state as the initial state of a 2D scenario (it would be flattened).
+        three = self.write("three.toml", self.BASE.replace("dimension = 2", "dimension = 3")
+                           .replace("center = [0.0, 0.0]", "center = [0.0, 0.0, 0.0]"))
+        sempp("run", three, "--out", self.out("three"))
+        ckpt = os.path.join(self.out("three"), "checkpoint", "state.ckpt")
+        self.expect_error(self.BASE + f'[initial]\ncheckpoint = "{ckpt}"\n',
+                          "holds a 3D state and this scenario is 2D")
+
+    def test_memory_beyond_the_limit_is_refused_before_allocating(self):
+        big = self.BASE.replace("[[cells]]\ncenter = [0.0, 0.0]\n",
+                                '[[lattices]]\ntype = "cell"\nkind = "hexagonal"\ncount = [3000, 3000]\nspacing = "20 um"\n')
+        f = self.write("big.toml", big)
+        for command in (["check", f], ["run", f, "--out", self.out("never")]):
+            p = subprocess.run(["prlimit", "--as=2000000000", SEMPP, *command], text=True, capture_output=True)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn("the run needs about", p.stderr)
+            self.assertIn("this process can take 2.0 GB", p.stderr)
+            self.assertIn("use fewer or smaller cells", p.stderr)
+        self.assertFalse(os.path.exists(self.out("never")))
+        p = sempp("check", self.write("case.toml", self.BASE))
+        self.assertIn("peak memory (estimate, docs/hardening.md): ", p.stdout)
 
     def test_unwritable_output_directory(self):
         f = self.write("case.toml", self.BASE)

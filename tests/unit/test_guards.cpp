@@ -194,8 +194,8 @@ TEST(CoincidentGuard, FindsSettledPairsButNotCopiesRampingUp) {
 
 TEST(CoincidentGuard, WarnsForTwoElementsAtOnePosition) {
   const std::string two = "[system]\ndimension = 2\ntemperature = 0.0\n[cell_types.cell]\nelements = 20\n"
-                          "[[cells]]\ncenter = [0.0, 0.0]\nshape = \"grow\"\n[[cells]]\ncenter = [0.0, 0.0]\n"
-                          "shape = \"grow\"\n[[stages]]\nname = \"s\"\nduration = 0.01\ndt = 1e-3\n";
+                          "[[cells]]\ncenter = [0.0, 0.0]\nshape = \"element\"\n[[cells]]\ncenter = [0.0, 0.0]\n"
+                          "shape = \"element\"\n[[stages]]\nname = \"s\"\nduration = 0.01\ndt = 1e-3\n";
   Simulation sim(scenario(two).scenario);
   const std::vector<std::string> w = sim.check_start();
   ASSERT_EQ(w.size(), 1u);

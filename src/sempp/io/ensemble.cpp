@@ -1,5 +1,8 @@
 #include "sempp/io/ensemble.hpp"
 
+#include "sempp/io/run.hpp"
+#include "sempp/sim/simulation.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,7 +11,9 @@
 #include <set>
 
 #include "sempp/core/error.hpp"
+#include "sempp/io/run.hpp"
 #include "sempp/io/scenario_file.hpp"
+#include "sempp/sim/simulation.hpp"
 
 namespace sempp::io {
 
@@ -179,12 +184,13 @@ void validate_variations(const std::string& file, const std::vector<std::string>
       }
     }
   }
-  if (vary.size() < 2) return;  // each value alone was the whole variation
+  // Every combination, as its run would start: the initial state built and checked (a dt above
+  // the stability bound of the initial state, walls, the box), not only the file's keys.
   for (const Variation& var : variations) {
     std::vector<std::string> with = overrides;
     for (const std::string& o : var.overrides()) with.push_back(o);
     try {
-      load_scenario(file, with);
+      make_simulation(load_scenario(file, with), file)->check_start();
     } catch (const InputError& e) {
       throw InputError("variation " + var.name + ": " + e.what());
     }

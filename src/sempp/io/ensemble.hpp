@@ -49,7 +49,8 @@ EnsembleSpec ensemble_spec(const toml::table& resolved, std::optional<int> cli_r
                            const std::vector<std::string>& cli_vary);
 
 // Checks every varied key and value as `sempp run FILE --set ...` would read them, one value at a
-// time (errors name the entry) and then every variation. Throws InputError.
+// time (errors name the entry), then every variation as its run would start (initial state built,
+// Simulation::check_start: the stability bound of dt among others). Throws InputError.
 void validate_variations(const std::string& file, const std::vector<std::string>& overrides,
                          const std::vector<Vary>& vary, const std::vector<Variation>& variations);
 

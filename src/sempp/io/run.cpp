@@ -1,21 +1,27 @@
 #include "sempp/io/run.hpp"
 
 #include <omp.h>
+#include <sched.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "sempp/core/error.hpp"
 #include "sempp/io/checkpoint.hpp"
 #include "sempp/io/files.hpp"
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/io/vtk.hpp"
+#include "sempp/sim/memory_estimate.hpp"
 #include "sempp/sim/simulation.hpp"
 
 namespace sempp::io {
@@ -73,11 +79,14 @@ class RunOutput final : public RunObserver {
     manifest_["status"] = "running";
     manifest_["warnings"] = warnings;
     write_manifest();
-    show_progress_ = options.progress.value_or(::isatty(STDERR_FILENO) == 1);
+    terminal_ = !options.quiet && options.terminal.value_or(::isatty(STDERR_FILENO) == 1);
+    progress_every_ = options.quiet ? 0.0 : terminal_ ? 0.5 : options.progress_seconds;
+    clear_ = terminal_ ? "\r\033[K" : "";
     write_file_atomic(path("scenario.toml"), to_toml_text(loaded.resolved) + "\n");
   }
 
   void stage_begin(const Simulation& sim) override {
+    if (!began_) first_step_ = sim.engine().step_index(), began_ = true;
     stage_clock_ = Clock::now();
     stage_first_step_ = sim.engine().step_index();
   }
@@ -93,15 +102,15 @@ class RunOutput final : public RunObserver {
     if (resumed_stage_ == sim.stage()) entry["resumed"] = true;
     manifest_["stages"].push_back(entry);
     write_manifest();
-    if (show_progress_) {
-      std::fprintf(stderr, "\r\033[K[%zu/%zu %s] done: %llu steps in %s\n", sim.stage() + 1, sim.scenario().stages.size(),
+    if (terminal_) {
+      std::fprintf(stderr, "%s[%zu/%zu %s] done: %llu steps in %s\n", clear_, sim.stage() + 1, sim.scenario().stages.size(),
                    st.name.c_str(), static_cast<unsigned long long>(steps), duration_text(wall).c_str());
     }
   }
 
   void event(const Simulation& sim, const std::string& text) override {
     const StageDef& st = sim.scenario().stages[sim.stage()];
-    std::fprintf(stderr, "%s[%s] t = %s s: %s\n", show_progress_ ? "\r\033[K" : "", st.name.c_str(),
+    std::fprintf(stderr, "%s[%s] t = %s s: %s\n", clear_, st.name.c_str(),
                  format_double(sim.engine().time()).c_str(), text.c_str());
     manifest_["events"].push_back({{"time", sim.engine().time()}, {"stage", st.name}, {"text", text}});
     write_manifest();
@@ -154,6 +163,11 @@ class RunOutput final : public RunObserver {
     }
     cells_->write(rows);
     performance_row(sim);
+    // Each observation reaches the files at once (`tail -f`); their sizes, which checkpoints
+    // record, do not depend on it.
+    observables_->flush();
+    cells_->flush();
+    performance_->flush();
   }
 
   // One row of performance.csv per observables row: this process's wall time and speed since
@@ -184,18 +198,33 @@ class RunOutput final : public RunObserver {
     write_file_atomic(path("checkpoint/state.ckpt"), encode_checkpoint(c));
   }
 
+  // Every step: counts the element-steps; at most every progress_every_ seconds a line: on a
+  // terminal rewritten in place, elsewhere one more line of the log.
   void progress(const Simulation& sim) override {
-    if (!show_progress_ || (++calls_ & 63) != 0) return;
+    const auto live = static_cast<double>(sim.engine().elements.live());
+    element_steps_ += live;
+    if (progress_every_ <= 0 || (++calls_ & 63) != 0) return;
     const auto now = Clock::now();
-    if (now - last_print_ < std::chrono::milliseconds(500)) return;
+    if (now - last_print_ < std::chrono::duration<double>(progress_every_)) return;
+    const double since = std::chrono::duration<double>(now - last_print_).count();
     last_print_ = now;
+    const double rate = (element_steps_ - printed_element_steps_) / since;
+    printed_element_steps_ = element_steps_;
+    std::uint64_t done = sim.stage_step(), total = 0;
+    for (std::size_t k = 0; k < sim.scenario().stages.size(); ++k) {
+      total += sim.stage_steps(k);
+      if (k < sim.stage()) done += sim.stage_steps(k);
+    }
+    const double steps_per_second = static_cast<double>(sim.engine().step_index() - first_step_) / seconds_since(process_clock_);
+    const double left = static_cast<double>(total - done) / std::max(steps_per_second, 1e-9);
     const StageDef& st = sim.scenario().stages[sim.stage()];
-    const double rate = static_cast<double>(sim.engine().step_index() - stage_first_step_) / seconds_since(stage_clock_);
-    const double left = static_cast<double>(sim.stage_steps(sim.stage()) - sim.stage_step()) / std::max(rate, 1e-9);
-    std::fprintf(stderr, "\r\033[K[%zu/%zu %s] t = %.4g s of %.4g s | %.0f steps/s | %llu elements | ETA %s",
-                 sim.stage() + 1, sim.scenario().stages.size(), st.name.c_str(), static_cast<double>(sim.stage_step()) * st.dt,
-                 st.duration, rate, static_cast<unsigned long long>(sim.engine().elements.live()),
-                 duration_text(left).c_str());
+    const auto& rows = sim.engine().cells.rows;
+    const auto cells = static_cast<std::size_t>(std::count_if(rows.begin(), rows.end(), [](const Cell& c) { return c.alive; }));
+    std::fprintf(stderr, "%s[%zu/%zu %s] t = %.4g s of %.4g s | %.1f %% of the run | %zu cells, %.0f elements | %.3g element-steps/s | ETA %s%s",
+                 clear_, sim.stage() + 1, sim.scenario().stages.size(), st.name.c_str(),
+                 static_cast<double>(sim.stage_step()) * st.dt, st.duration, 100.0 * static_cast<double>(done) / static_cast<double>(std::max<std::uint64_t>(total, 1)),
+                 cells, live, rate, duration_text(left).c_str(), terminal_ ? "" : "\n");
+    std::fflush(stderr);
   }
 
   bool stop(const Simulation&, bool exact) override {
@@ -204,7 +233,7 @@ class RunOutput final : public RunObserver {
       stop_seen_ = Clock::now();
       std::fprintf(stderr, "%ssempp: stopping at the next step the run can resume exactly from (at most %s; "
                    "interrupt again to quit at once, without a checkpoint)\n",
-                   show_progress_ ? "\r\033[K" : "", duration_text(options_.stop_grace_seconds).c_str());
+                   clear_, duration_text(options_.stop_grace_seconds).c_str());
     }
     return exact || seconds_since(*stop_seen_) >= options_.stop_grace_seconds;
   }
@@ -217,7 +246,7 @@ class RunOutput final : public RunObserver {
     write_manifest();
     std::fprintf(stderr, "%ssempp: interrupted at t = %s s (stage %s); checkpoint and frames/interrupted.vtp written; "
                  "--resume continues it%s\n",
-                 show_progress_ ? "\r\033[K" : "", format_double(sim.engine().time()).c_str(),
+                 clear_, format_double(sim.engine().time()).c_str(),
                  sim.scenario().stages[sim.stage()].name.c_str(),
                  exact ? " exactly as if never stopped" : " (the last bits will differ from an uninterrupted run: no exact stop point came in time)");
   }
@@ -244,6 +273,20 @@ class RunOutput final : public RunObserver {
   }
 
   void mark_resumed_stage(std::size_t stage) { resumed_stage_ = stage; }
+
+  RunSummary summary(const Simulation& sim, RunSummary::End end) const {
+    RunSummary r;
+    r.end = end;
+    r.wall_seconds = seconds_since(process_clock_);
+    r.steps = sim.engine().step_index() - first_step_;
+    r.element_steps = element_steps_;
+    r.frames = frames_.size();
+    r.warnings = manifest_["warnings"].size();
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir_, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+      if (it->is_regular_file(ec)) r.bytes += it->file_size(ec);
+    return r;
+  }
   const std::string& last_frame() const { return last_frame_; }
 
  private:
@@ -263,14 +306,32 @@ class RunOutput final : public RunObserver {
   bool header_written_ = false;
   std::vector<std::pair<double, std::string>> frames_;
   std::string last_frame_;
-  bool show_progress_ = false;
+  bool terminal_ = false;
+  double progress_every_ = 0.0;  // s between progress lines; 0: none
+  const char* clear_ = "";       // erases the terminal's progress line before a line of text
+  double element_steps_ = 0.0, printed_element_steps_ = 0.0;
+  std::uint64_t first_step_ = 0;  // of this process
+  bool began_ = false;
   std::optional<Clock::time_point> stop_seen_;
-  Clock::time_point stage_clock_ = Clock::now(), last_print_{}, process_clock_ = Clock::now();
+  Clock::time_point stage_clock_ = Clock::now(), last_print_ = Clock::now(), process_clock_ = Clock::now();
   double last_row_wall_ = 0.0;
   std::optional<std::uint64_t> last_row_step_;
   std::uint64_t stage_first_step_ = 0, calls_ = 0;
   std::size_t resumed_stage_ = ~std::size_t{0};
 };
+
+std::string gigabytes(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, bytes < 1e9 ? "%.0f MB" : "%.1f GB", bytes < 1e9 ? bytes / 1e6 : bytes / 1e9);
+  return buf;
+}
+
+std::optional<fs::path> initial_checkpoint_path(const LoadedScenario& loaded, const std::string& scenario_path) {
+  if (!loaded.scenario.initial_checkpoint) return std::nullopt;
+  fs::path p(*loaded.scenario.initial_checkpoint);
+  if (p.is_relative()) p = fs::path(scenario_path).parent_path() / p;
+  return p;
+}
 
 void prepare_directory(const std::string& dir, bool resume, bool force) {
   std::error_code ec;
@@ -303,13 +364,68 @@ void prepare_directory(const std::string& dir, bool resume, bool force) {
 
 std::unique_ptr<Simulation> make_simulation(const LoadedScenario& loaded, const std::string& scenario_path) {
   std::string initial;
-  if (loaded.scenario.initial_checkpoint) {
-    fs::path p(*loaded.scenario.initial_checkpoint);
-    if (p.is_relative()) p = fs::path(scenario_path).parent_path() / p;
+  if (const auto path = initial_checkpoint_path(loaded, scenario_path)) {
+    const fs::path& p = *path;
     if (!file_exists(p.string())) throw InputError("initial.checkpoint: no file " + p.string());
-    initial = decode_checkpoint(read_file(p.string()), p.string()).state;
+    Checkpoint c = decode_checkpoint(read_file(p.string()), p.string());
+    // Positions keep their three components in any dimension: a 3D state would be flattened.
+    const auto written = nlohmann::json::parse(c.meta.scenario_json, nullptr, false);
+    const bool known = written.is_object() && written.contains("system") && written["system"].is_object();
+    const int dim = known ? written["system"].value("dimension", 0) : 0;
+    if (dim != loaded.scenario.system.dimension)
+      throw InputError("initial.checkpoint: " + p.string() + " holds a " + std::to_string(dim) + "D state and this scenario is " +
+                       std::to_string(loaded.scenario.system.dimension) + "D");
+    initial = std::move(c.state);
   }
   return std::make_unique<Simulation>(loaded.scenario, initial);
+}
+
+int usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return std::max(1, CPU_COUNT(&set));
+}
+
+int checked_thread_count(int requested, const std::string& option) {
+  const int cpus = usable_cpus();
+  if (requested < 0) throw InputError(option + " must be >= 0 (0: every usable CPU; got " + std::to_string(requested) + ")");
+  if (requested > cpus)
+    throw InputError(option + " " + std::to_string(requested) + ": this process may use " + std::to_string(cpus) +
+                     (cpus == 1 ? " CPU" : " CPUs") + " (its affinity mask); more threads than CPUs only slow a run down");
+  return requested == 0 ? cpus : requested;
+}
+
+double available_memory() {
+  double bytes = std::numeric_limits<double>::infinity();
+  std::istringstream meminfo(file_exists("/proc/meminfo") ? read_file("/proc/meminfo") : "");
+  for (std::string line; std::getline(meminfo, line);)
+    if (line.starts_with("MemAvailable:")) bytes = std::stod(line.substr(13)) * 1024.0;  // "MemAvailable: N kB"
+  for (const int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    rlimit limit{};
+    if (::getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, static_cast<double>(limit.rlim_cur));
+  }
+  return bytes;
+}
+
+std::vector<std::string> check_memory(const LoadedScenario& loaded, const std::string& scenario_path, MemoryEstimate* out) {
+  std::size_t initial = 0;
+  if (const auto p = initial_checkpoint_path(loaded, scenario_path)) {
+    std::error_code ec;
+    initial = static_cast<std::size_t>(fs::file_size(*p, ec));
+    if (ec) initial = 0;  // reported when it is read
+  }
+  const MemoryEstimate m = estimate_memory(loaded.scenario, initial);
+  if (out) *out = m;
+  const double free = available_memory();
+  if (m.bytes <= free) return {};
+  std::ostringstream what;
+  what << "the run needs about " << gigabytes(m.bytes) << " (" << format_double(std::round(m.elements)) << " elements, "
+       << format_double(std::round(m.cells)) << " cells" << (m.bounded ? "" : " expected by the end of its cell cycle stages")
+       << ") and this process can take " << gigabytes(free) << " (MemAvailable, ulimit)";
+  if (!m.bounded) return {what.str() + ": it may run out of memory before it ends"};
+  throw InputError(what.str() + ": use fewer or smaller cells (cells, lattices, cell_types.*.elements) or a machine with "
+                   "more memory");
 }
 
 std::string output_directory(const RunOptions& o) {
@@ -317,13 +433,12 @@ std::string output_directory(const RunOptions& o) {
   return (fs::path("out") / fs::path(o.scenario_path).stem()).string();
 }
 
-RunEnd run_scenario(const RunOptions& options) {
+RunSummary run_scenario(const RunOptions& options) {
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit then fails the write with EFBIG, reported like a full disk
   std::vector<std::string> overrides = options.overrides;
   if (options.seed) overrides.push_back("system.seed=" + std::to_string(*options.seed));
   const LoadedScenario loaded = load_scenario(options.scenario_path, overrides);
-  if (options.threads < 0) throw InputError("--threads must be >= 1 (got " + std::to_string(options.threads) + ")");
-  if (options.threads > 0) omp_set_num_threads(options.threads);
+  if (options.threads) omp_set_num_threads(checked_thread_count(*options.threads, "--threads"));
 
   const std::string dir = output_directory(options);
   // One writer: the lock comes before anything in the directory is read or changed. Bad input
@@ -342,13 +457,14 @@ RunEnd run_scenario(const RunOptions& options) {
       if (resume->meta.scenario_json != to_json_text(loaded.resolved))
         throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck);
     }
+    warnings = check_memory(loaded, options.scenario_path);
     simulation = make_simulation(loaded, options.scenario_path);
     if (resume) {
       simulation->load_state(resume->state);
       std::string().swap(resume->state);  // loaded: only the metadata is needed from here on
     }
     // The lists (box size), the first stage's walls and the time steps, before any output exists.
-    warnings = simulation->check_start();
+    for (std::string& w : simulation->check_start()) warnings.push_back(std::move(w));
     prepare_directory(dir, options.resume, options.force);
   } catch (const std::exception&) {
     if (!existed) fs::remove_all(dir, ec);
@@ -360,7 +476,7 @@ RunEnd run_scenario(const RunOptions& options) {
   RunOutput out(dir, loaded, options, resume ? &*resume : nullptr, warnings);
   if (resume) out.mark_resumed_stage(sim.stage());
   try {
-    if (!sim.run(out)) return RunEnd::Interrupted;
+    if (!sim.run(out)) return out.summary(sim, RunSummary::End::Interrupted);
   } catch (const GuardError& e) {  // Simulation::run wrote the state it stopped in as a frame
     const std::string message = std::string(e.what()) + "; final frame: " + out.last_frame();
     out.fail(message);
@@ -370,7 +486,18 @@ RunEnd run_scenario(const RunOptions& options) {
     throw;
   }
   out.finish();
-  return RunEnd::Finished;
+  return out.summary(sim, RunSummary::End::Finished);
+}
+
+std::string RunSummary::text() const {
+  char rate[32], size[32];
+  std::snprintf(rate, sizeof rate, "%.3g", wall_seconds > 0 ? element_steps / wall_seconds : 0.0);
+  const double mb = static_cast<double>(bytes) / 1e6;
+  std::snprintf(size, sizeof size, mb < 10 ? "%.2f MB" : "%.0f MB", mb);
+  std::ostringstream o;
+  o << duration_text(wall_seconds) << ", " << steps << " steps, " << rate << " element-steps/s, " << frames
+    << (frames == 1 ? " frame, " : " frames, ") << size << " written, " << warnings << (warnings == 1 ? " warning" : " warnings");
+  return o.str();
 }
 
 }  // namespace sempp::io

@@ -18,6 +18,7 @@ namespace sempp::io {
 namespace {
 
 std::string location(const std::string& name, const toml::source_region& src) {
+  if (src.path && src.path->starts_with("--set ")) return *src.path;  // an override, not a line of the file
   if (src.begin.line == 0) return name;
   return name + ":" + std::to_string(src.begin.line) + ":" + std::to_string(src.begin.column);
 }
@@ -240,11 +241,15 @@ void apply_override(toml::table& root, const std::string& assignment) {
     at = dot + 1;
   }
   // The value as TOML (numbers, strings in quotes, arrays, booleans); a bare word is a string.
+  // Its source is the override, so that errors about it name the --set, not a line of the file.
+  const std::string source = "--set " + assignment;
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + text);
+    parsed = toml::parse("v = " + text, source);
   } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", text}};
+    std::ostringstream word;
+    word << toml::table{{"v", text}};
+    parsed = toml::parse(word.str(), source);
   }
   toml::table* t = &root;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
@@ -283,7 +288,8 @@ void apply_override(toml::table& root, const std::string& assignment) {
       throw InputError("--set " + path + ": \"" + part + "\" is a value, not a table");
     }
   }
-  t->insert_or_assign(parts.back(), *parsed.get("v"));
+  // Moved, not copied: a copied node loses its source.
+  parsed.get("v")->visit([&](auto&& value) { t->insert_or_assign(parts.back(), std::move(value)); });
 }
 
 namespace {
@@ -535,6 +541,10 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
     if (!stage_names.insert(sd.name).second) r.fail(at + ".name", "another stage is already named \"" + sd.name + "\"");
     sd.duration = num(st, "duration"), sd.dt = num(st, "dt");
     if (sd.duration < 0.5 * sd.dt) r.fail(at + ".duration", "shorter than one time step dt = " + format_double(sd.dt) + " s");
+    // Step counts are integers exact in a double (and far beyond any run that could end).
+    if (sd.duration / sd.dt > kMaxStageSteps)
+      r.fail(at + ".dt", "gives " + format_double(sd.duration / sd.dt) + " steps for the stage's " + format_double(sd.duration) +
+                             " s, more than " + format_double(kMaxStageSteps) + ": dt is far too small (a unit missing?)");
     if (st.contains("walls")) {
       sd.walls = strs(st, "walls");
       for (const std::string& w : *sd.walls)
@@ -558,6 +568,19 @@ LoadedScenario resolve_scenario(const toml::table& input, const std::string& nam
     sd.checkpoint_interval = opt_num(st, "checkpoint_interval");
     sc.stages.push_back(sd);
   }
+
+  // A "grow" cell starts as one element, which only the growth process grows.
+  const bool grows = std::any_of(sc.stages.begin(), sc.stages.end(), [](const StageDef& st) {
+    return std::find(st.processes.begin(), st.processes.end(), "growth") != st.processes.end();
+  });
+  for (std::size_t k = 0; k < sc.cells.size() && !grows; ++k)
+    if (sc.cells[k].shape == CellShape::Grow)
+      r.fail("cells[" + std::to_string(k) + "].shape", "\"grow\" starts the cell as one element for the growth process to "
+             "grow, and no stage runs \"growth\" (add it to a stage's processes, or use shape = \"ball\")");
+  for (std::size_t k = 0; k < sc.lattices.size() && !grows; ++k)
+    if (sc.lattices[k].shape == CellShape::Grow)
+      r.fail("lattices[" + std::to_string(k) + "].shape", "\"grow\" starts each cell as one element for the growth process "
+             "to grow, and no stage runs \"growth\" (add it to a stage's processes, or use shape = \"ball\")");
 
   const toml::table& o = *R["output"].as_table();
   sc.output.frames = o["frames"].value<bool>().value();

@@ -100,6 +100,9 @@ struct ConstraintDef {
   std::vector<CellId> cells;    // empty: every cell
 };
 
+// Most steps a stage may have (2^53: counts exact in a double, far beyond a run that ends).
+inline constexpr double kMaxStageSteps = 9007199254740992.0;
+
 struct StageDef {
   std::string name;
   double duration = 0.0;  // s

@@ -166,7 +166,9 @@ std::uint64_t Simulation::stage_steps(std::size_t k) const {
 bool Simulation::due(double interval, std::uint64_t step) const {
   if (interval <= 0.0) return false;
   const double dt = scenario_.stages[stage_].dt;
-  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+  const double ratio = interval / dt;
+  if (ratio > kMaxStageSteps) return false;  // longer than any stage can be
+  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(ratio)));
   return step % every == 0;
 }
 

@@ -76,7 +76,28 @@ namespace {
 class CellCycle final : public Process {
  public:
   CellCycle(const ProcessConfig& c, ProcessContext& sim)
-      : settings_(cell_cycle_settings(c)), model_(settings_.model), types_(acting_types(c, sim.scenario(), "cell_cycle")) {}
+      : settings_(cell_cycle_settings(c)), model_(settings_.model), types_(acting_types(c, sim.scenario(), "cell_cycle")) {
+    require_nuclei(sim);
+  }
+
+  // Mitosis splits the nucleus: each cycling cell needs one by the time the cycle starts, from
+  // the nucleus process in that stage or an earlier one, or from the initial state.
+  void require_nuclei(const ProcessContext& sim) const {
+    if (std::none_of(model_.phases.begin(), model_.phases.end(), [](const cell::CyclePhase& p) { return p.action == PhaseAction::Mitosis; }))
+      return;
+    for (const StageDef& st : sim.scenario().stages) {
+      const auto has = [&](const char* name) { return std::find(st.processes.begin(), st.processes.end(), name) != st.processes.end(); };
+      if (has("nucleus")) return;
+      if (!has("cell_cycle")) continue;
+      const Engine& e = sim.engine();
+      for (CellId c = 0; c < e.cells.size(); ++c)
+        if (e.cells[c].alive && types_[e.cells[c].type] && nucleus_of(e.elements, c) == kNoSlot)
+          throw InputError("stages." + st.name + ".processes: \"cell_cycle\" divides nuclei, and cell " + std::to_string(c) +
+                           " (type " + sim.scenario().types[e.cells[c].type].name +
+                           ") has none when the stage starts: run the nucleus process in this stage or an earlier one");
+      return;
+    }
+  }
 
   void begin_stage(ProcessContext& sim) override {
     Engine& e = sim.engine();
