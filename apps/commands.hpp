@@ -10,6 +10,7 @@ void add_run_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_schema_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 void add_ensemble_command(CLI::App& app);
 void add_lammps_data_command(CLI::App& app);
 void add_from_lammps_command(CLI::App& app);

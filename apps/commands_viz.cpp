@@ -1,7 +1,9 @@
 // `sempp render`: snapshots of a run's frames (PNG, PDF or SVG; an MP4 where ffmpeg is installed).
+// `sempp view`: one self-contained interactive HTML page of a run (three.js).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include "sempp/io/scenario_file.hpp"
 #include "sempp/sim/simulation.hpp"
 #include "sempp/viz/render.hpp"
+#include "sempp/viz/view.hpp"
 
 namespace sempp::cli {
 
@@ -69,15 +72,30 @@ std::vector<viz::WallShape> walls_at(const Scenario& s, double t) {
   return out;
 }
 
-void run_render(const RenderCommand& c) {
-  const fs::path dir(c.dir);
-  const fs::path pvd = dir / "frames" / "trajectory.pvd";
-  if (!fs::exists(pvd)) throw InputError(c.dir + " holds no frames (expected " + pvd.string() + ")");
-  const auto loaded = io::load_scenario((dir / "scenario.toml").string());
-  const Scenario& scenario = loaded.scenario;
+// The run's frame collection, checked.
+fs::path collection_of(const std::string& dir) {
+  const fs::path pvd = fs::path(dir) / "frames" / "trajectory.pvd";
+  if (!fs::exists(pvd)) throw InputError(dir + " holds no frames (expected " + pvd.string() + ")");
+  return pvd;
+}
+
+// What render and view take from the run's scenario: dimension, element sizes, phase names.
+viz::RenderOptions options_of(const Scenario& scenario) {
   viz::RenderOptions o;
   o.three_d = scenario.system.dimension == 3;
   for (const auto& p : scaled_parameters(scenario)) o.r_eq_of_type.push_back(p.r_eq);
+  if (scenario.processes.count("cell_cycle") && scenario.processes.at("cell_cycle").count("phases"))
+    if (const auto* names = std::get_if<std::vector<std::string>>(&scenario.processes.at("cell_cycle").at("phases")))
+      o.phase_names = *names;
+  return o;
+}
+
+void run_render(const RenderCommand& c) {
+  const fs::path dir(c.dir);
+  const fs::path pvd = collection_of(c.dir);
+  const auto loaded = io::load_scenario((dir / "scenario.toml").string());
+  const Scenario& scenario = loaded.scenario;
+  viz::RenderOptions o = options_of(scenario);
   double r_max = 0;
   for (double r : o.r_eq_of_type) r_max = std::max(r_max, r);
   o.color = *viz::color_by_name(c.color);
@@ -110,9 +128,6 @@ void run_render(const RenderCommand& c) {
   if (c.legend) o.legend = true;
   if (c.no_legend) o.legend = false;
   if (!c.palette.empty()) o.palette = c.palette == "classic" ? viz::Palette::Classic : viz::Palette::OkabeIto;
-  if (scenario.processes.count("cell_cycle") && scenario.processes.at("cell_cycle").count("phases"))
-    if (const auto* names = std::get_if<std::vector<std::string>>(&scenario.processes.at("cell_cycle").at("phases")))
-      o.phase_names = *names;
 
   // The format: --format, else the extension of --out, else PNG.
   std::string format = c.format;
@@ -177,7 +192,96 @@ void run_render(const RenderCommand& c) {
   }
 }
 
+struct ViewCommand {
+  std::string dir, out, frames, color = "cell", range, palette;
+  int every = 1;
+  bool no_walls = false;
+};
+
+void run_view(const ViewCommand& c) {
+  const fs::path dir(c.dir);
+  const fs::path pvd = collection_of(c.dir);
+  const std::string three_dir = viz::three_js_dir();
+  viz::check_three_js(three_dir);  // before the frames are read
+  const auto loaded = io::load_scenario((dir / "scenario.toml").string());
+  const Scenario& scenario = loaded.scenario;
+  viz::RenderOptions o = options_of(scenario);
+  double r_max = 0;
+  for (double r : o.r_eq_of_type) r_max = std::max(r_max, r);
+  o.color = *viz::color_by_name(c.color);
+  if (!c.range.empty()) o.range = parse_pair(c.range, "--range");
+  if (!c.palette.empty()) o.palette = c.palette == "classic" ? viz::Palette::Classic : viz::Palette::OkabeIto;
+
+  const auto entries = io::read_collection(pvd.string());
+  if (entries.empty()) throw InputError(pvd.string() + " lists no frames");
+  const std::vector<std::size_t> pick = viz::select_frames(entries.size(), c.frames, c.every);
+  viz::ViewPage page;
+  page.title = fs::absolute(dir).lexically_normal().filename().string();
+  if (page.title.empty()) page.title = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  page.three_d = o.three_d;
+  page.color = c.color;
+  if (!c.no_walls && o.three_d)
+    for (const WallDef& w : scenario.walls) page.walls.push_back({w.cylinder, w.axis, w.position, w.center, w.radius});
+  // Two passes, one frame in memory at a time: the box and colour ranges, then the frames.
+  viz::ColoringScan scan(o);
+  bool first = true;
+  for (std::size_t k : pick) {
+    std::vector<io::Frame> one;
+    one.push_back(io::read_frame(entries[k].second));
+    scan.add(one[0]);
+    if (one[0].points.empty()) continue;
+    const viz::Bounds b = viz::fit_bounds(one, r_max, page.walls);
+    for (int a = 0; a < 3; ++a)
+      page.box.lo[a] = first ? b.lo[a] : std::min(page.box.lo[a], b.lo[a]),
+      page.box.hi[a] = first ? b.hi[a] : std::max(page.box.hi[a], b.hi[a]);
+    first = false;
+  }
+  page.colorings = scan.colorings();
+  const bool offered = std::any_of(page.colorings.begin(), page.colorings.end(),
+                                   [&](const viz::ViewColoring& v) { return v.name == c.color; });
+  if (!offered) throw RuntimeError(viz::field_info(o.color).needs);
+  for (std::size_t k : pick) {
+    page.frames.push_back(viz::encode_frame(io::read_frame(entries[k].second), o, page.box, page.colorings));
+    page.frame_numbers.push_back(k);
+  }
+  const fs::path out = c.out.empty() ? dir / "view.html" : fs::path(c.out);
+  const std::string html = viz::view_html(page, three_dir);
+  std::ofstream file(out, std::ios::binary);
+  if (!file || !file.write(html.data(), static_cast<std::streamsize>(html.size())) || !file.flush())
+    throw RuntimeError("cannot write " + out.string());
+  char size[64];
+  std::snprintf(size, sizeof size, "%.2f MB", static_cast<double>(html.size()) / 1e6);
+  std::cout << out.string() << ": " << size << ", " << page.frames.size() << " of " << entries.size() << " frames\n";
+  if (const std::string warning = viz::size_warning(html.size()); !warning.empty()) std::cerr << "sempp view: " << warning << "\n";
+}
+
 }  // namespace
+
+void add_view_command(CLI::App& app) {
+  auto c = std::make_shared<ViewCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "view", "One self-contained HTML page of a run (three.js): orbit, time slider, colours, section, hover");
+  cmd->add_option("dir", c->dir, "Output directory of a run")->required();
+  cmd->add_option("-o,--out", c->out, "The HTML file (default DIR/view.html)");
+  cmd->add_option("--frames", c->frames,
+                  "Frames A:B, indices from A to B inclusive (either may be left out; negative from the end; "
+                  "default every frame)");
+  cmd->add_option("--every", c->every, "Every k-th frame of the range (from A)")->capture_default_str();
+  std::vector<std::string> colors;
+  for (const auto& [name, _] : viz::color_names()) colors.push_back(name);
+  cmd->add_option("--color", c->color,
+                  "The colouring shown first (the page offers every one the run has): as sempp render --color")
+      ->check(CLI::IsMember(colors))
+      ->capture_default_str();
+  cmd->add_option("--range", c->range, "Colour range LO,HI of --color when continuous (default: over the frames)");
+  cmd->add_option("--palette", c->palette, "okabe-ito (colour-blind safe; 3D default) or classic (2D default)")
+      ->check(CLI::IsMember({"okabe-ito", "classic"}));
+  cmd->add_flag("--no-walls", c->no_walls, "3D: leave the scenario's walls out");
+  cmd->footer("The page opens offline in a browser. URL fragment: #frame=K&color=NAME&view=top&section=z:0:2&walls=0&panel=0 "
+              "(section in um: AXIS:POSITION[:THICKNESS]). three.js comes from Debian's libjs-three "
+              "(/usr/share/javascript/three, or $SEMPP_THREE_DIR). Pages above 50 MB are warned about.");
+  cmd->callback([c] { run_view(*c); });
+}
 
 void add_render_command(CLI::App& app) {
   auto c = std::make_shared<RenderCommand>();

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   sempp::cli::add_check_command(app);
   sempp::cli::add_schema_command(app);
   sempp::cli::add_render_command(app);
+  sempp::cli::add_view_command(app);
   sempp::cli::add_lammps_data_command(app);
   sempp::cli::add_from_lammps_command(app);
   try {

@@ -54,6 +54,15 @@ target_link_libraries(sempp_io PUBLIC sempp tomlplusplus::tomlplusplus ZLIB::ZLI
 # Eigen's AVX-512 code trips a false -Wmaybe-uninitialized in GCC 12's intrinsic headers.
 set_source_files_properties(sempp/cell/anatomy.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
-# PNG snapshots of frames (Cairo).
-add_library(sempp_viz sempp/viz/render.cpp)
-target_link_libraries(sempp_viz PUBLIC sempp_io PRIVATE PkgConfig::CAIRO)
+# Snapshots of frames (Cairo) and the interactive page of `sempp view`, whose HTML template is
+# embedded at build time as a byte array (generated/sempp/viz/view_template.inc).
+set(view_template ${CMAKE_CURRENT_SOURCE_DIR}/sempp/viz/view_template.html)
+set(view_template_inc ${CMAKE_CURRENT_BINARY_DIR}/generated/sempp/viz/view_template.inc)
+add_custom_command(OUTPUT ${view_template_inc}
+                   COMMAND ${CMAKE_COMMAND} -DIN=${view_template} -DOUT=${view_template_inc} -DNAME=kViewTemplate
+                           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+                   DEPENDS ${view_template} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+                   COMMENT "Embedding view_template.html")
+add_library(sempp_viz sempp/viz/render.cpp sempp/viz/view.cpp ${view_template_inc})
+target_include_directories(sempp_viz PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(sempp_viz PUBLIC sempp_io PRIVATE PkgConfig::CAIRO ZLIB::ZLIB nlohmann_json::nlohmann_json)

@@ -89,6 +89,8 @@ set_tests_properties(cli_ensemble PROPERTIES LABELS fast ENVIRONMENT OMP_WAIT_PO
 sempp_test(test_anatomy unit/test_anatomy.cpp)
 sempp_test(test_render unit/test_render.cpp)
 target_link_libraries(test_render PRIVATE sempp_viz PkgConfig::CAIRO)
+sempp_test(test_view unit/test_view.cpp)
+target_link_libraries(test_view PRIVATE sempp_viz)
 
 # Figure scripts and plots: PNGs plus the plotted series, compared with the runs' own output.
 add_test(NAME figures COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_figures.py

@@ -277,45 +277,6 @@ namespace {
 constexpr double kBarWidth = 110;  // 2D without a legend: pixels kept free on the right for the colour bar
 const Rgb kNucleus{0.55, 0.05, 0.10};
 
-double element_radius(const io::Frame& f, const RenderOptions& o, std::size_t k) {
-  const int t = static_cast<int>(f.field("type")[k]);
-  const double r_eq = t < static_cast<int>(o.r_eq_of_type.size()) ? o.r_eq_of_type[t] : 0.0;
-  return f.field("kind")[k] == 1 ? f.field("radius")[k] : 0.5 * r_eq;
-}
-
-struct FieldInfo {
-  const char* field;  // VTP point data
-  const char* needs;  // the error when it is missing
-  const char* title;  // colour bar / legend title
-  const char* unit;   // "" for none
-  double unit_scale;  // value in the unit = unit_scale * stored value
-};
-
-FieldInfo field_info(ColorBy c) {
-  switch (c) {
-    case ColorBy::Cell: return {"cell", "", "cell", "", 1};
-    case ColorBy::Phase: return {"phase", "--color phase needs the cell-cycle process in the run", "phase", "", 1};
-    case ColorBy::Membrane: return {"membrane", "--color membrane needs the membrane process in the run", "element", "", 1};
-    case ColorBy::Polarity:
-      return {"polar_distance", "--color polarity needs the polarity process in the run", "polar distance", "um", 1e6};
-    case ColorBy::Phi: return {"phi", "", "phi", "-", 1};
-    case ColorBy::Signal:
-      return {"b", "--color signal needs the signalling process in the run", "complex b", "molecules", 1};
-    case ColorBy::Ligand:
-      return {"a", "--color ligand needs the signalling process in the run", "ligand a", "molecules", 1};
-    case ColorBy::Receptor:
-      return {"f", "--color receptor needs the signalling process in the run", "receptor f", "molecules", 1};
-    case ColorBy::DensityInt:
-      return {"density_int", "--color density_int needs the density process in the run", "own cell", "elements", 1};
-    case ColorBy::DensityExt:
-      return {"density_ext", "--color density_ext needs the density process in the run", "other cells", "elements", 1};
-  }
-  return {"cell", "", "cell", "", 1};
-}
-
-Palette palette_of(const RenderOptions& o) { return o.palette ? *o.palette : o.three_d ? Palette::OkabeIto : Palette::Classic; }
-bool legend_of(const RenderOptions& o) { return o.legend ? *o.legend : o.three_d; }
-
 // The colour of every element and the range of a continuous field.
 struct Coloring {
   std::vector<double> value;
@@ -351,6 +312,48 @@ Coloring coloring_of(const io::Frame& frame, const RenderOptions& o) {
   return c;
 }
 
+Rgb color_of(const Coloring& c, const RenderOptions& o, Palette palette, std::size_t k) {
+  return field_color(o.color, palette, c.value[k], c.lo, o.color == ColorBy::Polarity ? c.p_max : c.hi);
+}
+
+}  // namespace
+
+double element_radius(const io::Frame& f, const RenderOptions& o, std::size_t k) {
+  const int t = static_cast<int>(f.field("type")[k]);
+  const double r_eq = t < static_cast<int>(o.r_eq_of_type.size()) ? o.r_eq_of_type[t] : 0.0;
+  return f.field("kind")[k] == 1 ? f.field("radius")[k] : 0.5 * r_eq;
+}
+
+FieldInfo field_info(ColorBy c) {
+  switch (c) {
+    case ColorBy::Cell: return {"cell", "", "cell", "", 1};
+    case ColorBy::Phase: return {"phase", "--color phase needs the cell-cycle process in the run", "phase", "", 1};
+    case ColorBy::Membrane: return {"membrane", "--color membrane needs the membrane process in the run", "element", "", 1};
+    case ColorBy::Polarity:
+      return {"polar_distance", "--color polarity needs the polarity process in the run", "polar distance", "um", 1e6};
+    case ColorBy::Phi: return {"phi", "", "phi", "-", 1};
+    case ColorBy::Signal:
+      return {"b", "--color signal needs the signalling process in the run", "complex b", "molecules", 1};
+    case ColorBy::Ligand:
+      return {"a", "--color ligand needs the signalling process in the run", "ligand a", "molecules", 1};
+    case ColorBy::Receptor:
+      return {"f", "--color receptor needs the signalling process in the run", "receptor f", "molecules", 1};
+    case ColorBy::DensityInt:
+      return {"density_int", "--color density_int needs the density process in the run", "own cell", "elements", 1};
+    case ColorBy::DensityExt:
+      return {"density_ext", "--color density_ext needs the density process in the run", "other cells", "elements", 1};
+  }
+  return {"cell", "", "cell", "", 1};
+}
+
+Palette palette_of(const RenderOptions& o) { return o.palette ? *o.palette : o.three_d ? Palette::OkabeIto : Palette::Classic; }
+bool legend_of(const RenderOptions& o) { return o.legend ? *o.legend : o.three_d; }
+
+std::pair<double, double> color_range(const io::Frame& frame, const RenderOptions& o) {
+  const Coloring c = coloring_of(frame, o);
+  return {c.lo, c.hi};
+}
+
 Rgb phase_color_of(int phase, Palette palette) {
   if (palette == Palette::Classic) return phase_color(phase);
   return phase < 0 ? Rgb{0.6, 0.6, 0.6} : category_color(phase);
@@ -358,19 +361,18 @@ Rgb phase_color_of(int phase, Palette palette) {
 
 Rgb membrane_color(bool membrane) { return membrane ? okabe_ito(6) : okabe_ito(2); }
 
-Rgb color_of(const Coloring& c, const RenderOptions& o, Palette palette, std::size_t k) {
-  const double v = c.value[k];
-  switch (o.color) {
+Rgb nucleus_color() { return kNucleus; }
+
+Rgb field_color(ColorBy color, Palette palette, double v, double lo, double hi) {
+  switch (color) {
     case ColorBy::Cell:
       return palette == Palette::Classic ? cell_color(static_cast<std::uint32_t>(v)) : category_color(static_cast<int>(v));
-    case ColorBy::Polarity: return polarity_color(v, c.p_max);
+    case ColorBy::Polarity: return polarity_color(v, hi);
     case ColorBy::Phase: return phase_color_of(static_cast<int>(v), palette);
     case ColorBy::Membrane: return membrane_color(v > 0);
-    default: return ramp_color((v - c.lo) / (c.hi - c.lo));
+    default: return ramp_color((v - lo) / (hi - lo));
   }
 }
-
-}  // namespace
 
 std::vector<LegendEntry> legend_entries(const io::Frame& frame, const RenderOptions& o) {
   std::vector<LegendEntry> out;

@@ -148,6 +148,32 @@ struct RenderOptions {
   enum class Format { Png, Pdf, Svg } format = Format::Png;
 };
 
+// The drawn radius of element k (m): r_eq/2 of its type, a nucleus its own radius.
+double element_radius(const io::Frame& frame, const RenderOptions& options, std::size_t k);
+
+// What a colouring reads and how it is labelled.
+struct FieldInfo {
+  const char* field;  // VTP point data
+  const char* needs;  // the error when it is missing
+  const char* title;  // colour bar / legend title
+  const char* unit;   // "" for none
+  double unit_scale;  // value in the unit = unit_scale * stored value
+};
+FieldInfo field_info(ColorBy c);
+
+Palette palette_of(const RenderOptions& options);  // the option, else OkabeIto in 3D, Classic in 2D
+bool legend_of(const RenderOptions& options);
+
+// The colour range [lo, hi] a frame is drawn with (continuous fields; polarity -p_max..p_max; the
+// options' range when given). Throws RuntimeError when the field is missing.
+std::pair<double, double> color_range(const io::Frame& frame, const RenderOptions& options);
+
+// An element's colour (before shading) for a field value; [lo, hi] the range (polarity: hi is p_max).
+Rgb field_color(ColorBy color, Palette palette, double value, double lo, double hi);
+Rgb phase_color_of(int phase, Palette palette);  // -1: no cycle
+Rgb membrane_color(bool membrane);
+Rgb nucleus_color();
+
 // The legend of a categorical colouring of a frame: one entry per colour in use, in order.
 std::vector<LegendEntry> legend_entries(const io::Frame& frame, const RenderOptions& options);
 

@@ -1,0 +1,224 @@
+#!/usr/bin/env python3
+"""`sempp view` end to end: the page of a short migration_3d run, opened in headless Chromium
+(software WebGL: SwiftShader) by a `#frame=K` URL and screenshotted; the pixels are checked against
+the frames' own positions (read with VTK): every element centre is drawn, nothing far from the
+elements is, two frames give two pictures, a section removes what lies beyond it. And the command's
+options and messages (--every, --frames, the size line, a missing libjs-three).
+
+Chromium (Debian `chromium`, scripts/install-deps) is required: without it the test fails, unless
+SEMPP_SKIP_BROWSER_TESTS=1 is set, and then its browser checks are skipped, saying so.
+
+usage: test_view.py SEMPP_BINARY SOURCE_DIR
+"""
+import base64
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+import zlib
+
+import numpy as np
+from PIL import Image
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+SEMPP = SOURCE = None
+SIZE = (640, 480)  # browser window, CSS pixels = device pixels in headless Chromium
+MARGIN = 1.05      # the page's camera fits the box's corners with this margin (view_template.html)
+
+
+def chromium():
+    for name in (os.environ.get("SEMPP_CHROMIUM"), "chromium", "chromium-browser"):
+        if name and shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def page_data(html_path):
+    with open(html_path, encoding="utf-8") as fh:
+        text = fh.read()
+    m = re.search(r'<script type="application/json" id="data">(.*?)</script>', text, re.S)
+    return json.loads(m.group(1))
+
+
+def frame_radii(data, k):
+    """The radii (um) of page frame k, from its block (for the largest sphere only)."""
+    f = data["frames"][k]
+    raw = zlib.decompress(base64.b64decode(f["data"]))
+    for name, kind, offset, count in f["arrays"]:
+        if name == "radius":
+            return np.frombuffer(raw, dtype="<f4", count=count, offset=offset)
+    raise AssertionError("no radius array")
+
+
+def read_vtp(path):
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    out = r.GetOutput()
+    points = vtk_to_numpy(out.GetPoints().GetData()) * 1e6  # um
+    kind = vtk_to_numpy(out.GetPointData().GetArray("kind"))
+    return points, kind
+
+
+def frame_files(run_dir):
+    with open(os.path.join(run_dir, "frames", "trajectory.pvd")) as fh:
+        names = re.findall(r'file="([^"]+)"', fh.read())
+    return [os.path.join(run_dir, "frames", n) for n in names]
+
+
+class ViewCommand(unittest.TestCase):
+    """The command alone (no browser)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_3d.toml"), "--out", cls.run_dir,
+                        "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.4",
+                        "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
+        cls.page = os.path.join(cls.tmp, "run.html")
+        cls.made = subprocess.run([SEMPP, "view", cls.run_dir, "-o", cls.page], text=True, capture_output=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def view(self, *args, ok=True, env=None):
+        p = subprocess.run([SEMPP, "view", self.run_dir, *args], text=True, capture_output=True, env=env)
+        self.assertEqual(p.returncode == 0, ok, p.stderr)
+        return p
+
+    def test_page_holds_every_frame_and_says_its_size(self):
+        self.assertEqual(self.made.returncode, 0, self.made.stderr)
+        self.assertRegex(self.made.stdout, r"run\.html: \d+\.\d\d MB, 5 of 5 frames")
+        data = page_data(self.page)
+        self.assertEqual(data["dimension"], 3)
+        self.assertEqual([f["index"] for f in data["frames"]], [0, 1, 2, 3, 4])
+        self.assertEqual({c["name"] for c in data["colorings"]}, {"cell", "polarity", "phi"})
+        self.assertEqual(len(data["walls"]), 1)  # the substrate
+        with open(self.page, encoding="utf-8") as fh:
+            self.assertIn("THREE.OrbitControls", fh.read())  # Debian's three.js and OrbitControls inlined
+
+    def test_every_and_frames(self):
+        out = os.path.join(self.tmp, "every.html")
+        self.assertIn("3 of 5 frames", self.view("--every", "2", "-o", out).stdout)
+        self.assertEqual([f["index"] for f in page_data(out)["frames"]], [0, 2, 4])
+        self.view("--frames", "1:3", "--every", "2", "-o", out)
+        self.assertEqual([f["index"] for f in page_data(out)["frames"]], [1, 3])
+        self.view("--frames", "-1", "-o", out)
+        self.assertEqual([f["index"] for f in page_data(out)["frames"]], [4])
+
+    def test_bad_requests_are_explained(self):
+        self.assertIn("--frames expects A:B", self.view("--frames", "3:1", ok=False).stderr)
+        self.assertIn("--every must be a positive", self.view("--every", "0", ok=False).stderr)
+        self.assertIn("needs the cell-cycle process", self.view("--color", "phase", ok=False).stderr)
+        env = dict(os.environ, SEMPP_THREE_DIR=os.path.join(self.tmp, "nowhere"))
+        self.assertIn("Install Debian's libjs-three", self.view(ok=False, env=env).stderr)
+
+
+class ViewInBrowser(unittest.TestCase):
+    """Screenshots of the page in headless Chromium, checked pixel by pixel."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.browser = chromium()
+        if not cls.browser:
+            message = ("chromium is not installed: the browser test of sempp view needs it "
+                       "(sudo apt install chromium, or scripts/install-deps)")
+            if os.environ.get("SEMPP_SKIP_BROWSER_TESTS") == "1":
+                raise unittest.SkipTest(message + "; skipped as SEMPP_SKIP_BROWSER_TESTS=1 allows")
+            raise AssertionError(message + "; set SEMPP_SKIP_BROWSER_TESTS=1 to skip it")
+        cls.tmp = tempfile.mkdtemp()
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_3d.toml"), "--out", cls.run_dir,
+                        "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.4",
+                        "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
+        cls.page = os.path.join(cls.tmp, "run.html")
+        subprocess.run([SEMPP, "view", cls.run_dir, "-o", cls.page], check=True, capture_output=True)
+        cls.data = page_data(cls.page)
+        cls.files = frame_files(cls.run_dir)
+        cls.last = len(cls.data["frames"]) - 1
+
+    @classmethod
+    def tearDownClass(cls):
+        if getattr(cls, "tmp", None):
+            shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def browse(self, fragment, mode="screenshot"):
+        """Loads page#fragment; returns the screenshot (H x W x 3) or, mode "dom", the DOM."""
+        png = os.path.join(self.tmp, "shot.png")
+        if os.path.exists(png):
+            os.remove(png)
+        args = [self.browser, "--headless", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle=swiftshader",
+                "--enable-unsafe-swiftshader", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
+                "--user-data-dir=" + os.path.join(self.tmp, "profile"), "--enable-logging=stderr",
+                f"--window-size={SIZE[0]},{SIZE[1]}", "--virtual-time-budget=20000"]
+        args += ["--dump-dom"] if mode == "dom" else ["--screenshot=" + png]
+        p = subprocess.run(args + ["file://" + self.page + "#" + fragment], text=True, capture_output=True,
+                           timeout=120)
+        self.assertNotIn("Uncaught", p.stderr, "a script error in the page")
+        if mode == "dom":
+            return p.stdout
+        self.assertTrue(os.path.exists(png), p.stderr[-2000:])
+        return np.asarray(Image.open(png).convert("RGB")).astype(int)
+
+    def projection(self, view):
+        """World (um) -> pixel of the page's camera for `view` (top: x right, y up; front: x right, z up)."""
+        lo, hi = np.array(self.data["box"]["lo"]), np.array(self.data["box"]["hi"])
+        c = 0.5 * (lo + hi)
+        u, v = (0, 1) if view == "top" else (0, 2)
+        half = MARGIN * max(0.5 * (hi[v] - lo[v]), 0.5 * (hi[u] - lo[u]) * SIZE[1] / SIZE[0])
+        s = SIZE[1] / (2 * half)  # pixels per um
+        return lambda p: (SIZE[0] / 2 + (p[:, u] - c[u]) * s, SIZE[1] / 2 - (p[:, v] - c[v]) * s), s
+
+    def check_frame(self, image, k, view, keep=None):
+        """Every element centre of run frame k drawn; nothing beyond the largest sphere (+2 px)."""
+        points, kind = read_vtp(self.files[self.data["frames"][k]["index"]])
+        if keep is not None:
+            points, kind = points[keep(points)], kind[keep(points)]
+        project, s = self.projection(view)
+        px, py = project(points)
+        drawn = (image < 235).any(axis=2)  # the background is white
+        inside = (px >= 0) & (px < SIZE[0]) & (py >= 0) & (py < SIZE[1])
+        self.assertTrue(inside.all(), "the camera frames every element")
+        hit = drawn[py.astype(int), px.astype(int)]
+        self.assertGreater(hit.mean(), 0.98, f"frame {k}, {view}: element centres drawn")
+        reach = frame_radii(self.data, k).max() * s + 2.0
+        yy, xx = np.mgrid[0:SIZE[1], 0:SIZE[0]]
+        near = np.zeros(drawn.shape, bool)
+        for x, y in zip(px, py):
+            x0, x1, y0, y1 = int(max(0, x - reach)), int(min(SIZE[0], x + reach + 1)), int(max(0, y - reach)), int(min(SIZE[1], y + reach + 1))
+            near[y0:y1, x0:x1] |= (xx[y0:y1, x0:x1] + 0.5 - x) ** 2 + (yy[y0:y1, x0:x1] + 0.5 - y) ** 2 <= reach ** 2
+        self.assertGreater((~near).mean(), 0.3, "a far region to check")
+        self.assertLess((drawn & ~near).sum(), 20, f"frame {k}, {view}: pixels drawn far from every element")
+        self.assertGreater((drawn & near).mean() / near.mean(), 0.5, "the elements' discs drawn")
+        return drawn
+
+    def test_page_loads_and_draws(self):
+        image = self.browse("")  # the first frame, iso view, walls, the panel
+        self.assertGreater((image < 235).any(axis=2).mean(), 0.02)
+        dom = self.browse("frame=2", mode="dom")
+        self.assertIn("frame 2 drawn", re.search(r"<title>(.*?)</title>", dom).group(1))
+        self.assertIn('id="error" class="box"></div>', dom)  # no error shown
+
+    def test_elements_where_the_frames_put_them(self):
+        first = self.check_frame(self.browse("frame=0&view=top&walls=0&panel=0"), 0, "top")
+        last = self.check_frame(self.browse(f"frame={self.last}&view=top&walls=0&panel=0"), self.last, "top")
+        self.assertGreater((first != last).mean(), 0.02, "two frames, two pictures")
+        self.check_frame(self.browse(f"frame={self.last}&view=front&walls=0&panel=0"), self.last, "front")
+
+    def test_section_plane(self):
+        lo, hi = self.data["box"]["lo"], self.data["box"]["hi"]
+        cx = 0.5 * (lo[0] + hi[0])
+        image = self.browse(f"frame=-1&view=top&walls=0&panel=0&section=x:{cx}:0")  # x <= cx kept
+        self.check_frame(image, self.last, "top", keep=lambda p: p[:, 0] <= cx)
+
+
+if __name__ == "__main__":
+    SEMPP, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    unittest.main(argv=sys.argv[:1], verbosity=2)
