@@ -96,6 +96,11 @@ target_link_libraries(test_view PRIVATE sempp_viz)
 add_test(NAME figures COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_figures.py
                               $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(figures PROPERTIES LABELS fast ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+# `sempp view`: the page of a short 3D run in headless Chromium, screenshots checked pixel by pixel
+# (fails without chromium unless SEMPP_SKIP_BROWSER_TESTS=1).
+add_test(NAME view_browser COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_view.py
+                                   $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(view_browser PROPERTIES LABELS fast ENVIRONMENT OMP_WAIT_POLICY=PASSIVE TIMEOUT 300)
 # Remodeling: selection rules, events, and the migration and circling scenarios run in full (~2 min).
 sempp_test(test_remodeling unit/test_remodeling.cpp SCENARIO "Migration.*:Circling.*")
 target_link_libraries(test_remodeling PRIVATE sempp_io)

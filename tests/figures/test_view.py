@@ -71,22 +71,31 @@ def frame_files(run_dir):
     return [os.path.join(run_dir, "frames", n) for n in names]
 
 
+TMP = RUN_DIR = PAGE = MADE = None
+
+
+def setUpModule():
+    """One short migration_3d run (a cell on a substrate wall; 5 frames, 0.2 s apart) and its page."""
+    global TMP, RUN_DIR, PAGE, MADE
+    TMP = tempfile.mkdtemp()
+    RUN_DIR = os.path.join(TMP, "run")
+    subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_3d.toml"), "--out", RUN_DIR,
+                    "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.4",
+                    "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
+    PAGE = os.path.join(TMP, "run.html")
+    MADE = subprocess.run([SEMPP, "view", RUN_DIR, "-o", PAGE], text=True, capture_output=True)
+
+
+def tearDownModule():
+    shutil.rmtree(TMP, ignore_errors=True)
+
+
 class ViewCommand(unittest.TestCase):
     """The command alone (no browser)."""
 
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp()
-        cls.run_dir = os.path.join(cls.tmp, "run")
-        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_3d.toml"), "--out", cls.run_dir,
-                        "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.4",
-                        "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
-        cls.page = os.path.join(cls.tmp, "run.html")
-        cls.made = subprocess.run([SEMPP, "view", cls.run_dir, "-o", cls.page], text=True, capture_output=True)
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
+        cls.tmp, cls.run_dir, cls.page, cls.made = TMP, RUN_DIR, PAGE, MADE
 
     def view(self, *args, ok=True, env=None):
         p = subprocess.run([SEMPP, "view", self.run_dir, *args], text=True, capture_output=True, env=env)
@@ -133,21 +142,12 @@ class ViewInBrowser(unittest.TestCase):
             if os.environ.get("SEMPP_SKIP_BROWSER_TESTS") == "1":
                 raise unittest.SkipTest(message + "; skipped as SEMPP_SKIP_BROWSER_TESTS=1 allows")
             raise AssertionError(message + "; set SEMPP_SKIP_BROWSER_TESTS=1 to skip it")
-        cls.tmp = tempfile.mkdtemp()
-        cls.run_dir = os.path.join(cls.tmp, "run")
-        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "migration_3d.toml"), "--out", cls.run_dir,
-                        "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.4",
-                        "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
-        cls.page = os.path.join(cls.tmp, "run.html")
-        subprocess.run([SEMPP, "view", cls.run_dir, "-o", cls.page], check=True, capture_output=True)
+        if MADE.returncode != 0:
+            raise AssertionError("sempp view failed: " + MADE.stderr)
+        cls.tmp, cls.run_dir, cls.page = TMP, RUN_DIR, PAGE
         cls.data = page_data(cls.page)
         cls.files = frame_files(cls.run_dir)
         cls.last = len(cls.data["frames"]) - 1
-
-    @classmethod
-    def tearDownClass(cls):
-        if getattr(cls, "tmp", None):
-            shutil.rmtree(cls.tmp, ignore_errors=True)
 
     def browse(self, fragment, mode="screenshot"):
         """Loads page#fragment; returns the screenshot (H x W x 3) or, mode "dom", the DOM."""
@@ -176,27 +176,38 @@ class ViewInBrowser(unittest.TestCase):
         s = SIZE[1] / (2 * half)  # pixels per um
         return lambda p: (SIZE[0] / 2 + (p[:, u] - c[u]) * s, SIZE[1] / 2 - (p[:, v] - c[v]) * s), s
 
-    def check_frame(self, image, k, view, keep=None):
-        """Every element centre of run frame k drawn; nothing beyond the largest sphere (+2 px)."""
+    def expected(self, k, view, keep=None):
+        """Run frame k seen by the page's camera: the element centres' pixels (x, y), the pixels
+        near an element (within its sphere's radius + 2 px of its centre: where it may be drawn)
+        and the core of the spheres (within radius - 2 px: where it must be)."""
         points, kind = read_vtp(self.files[self.data["frames"][k]["index"]])
+        radii = frame_radii(self.data, k)  # um, in the frame's order
         if keep is not None:
-            points, kind = points[keep(points)], kind[keep(points)]
+            chosen = keep(points)
+            points, radii = points[chosen], radii[chosen]
         project, s = self.projection(view)
         px, py = project(points)
-        drawn = (image < 235).any(axis=2)  # the background is white
         inside = (px >= 0) & (px < SIZE[0]) & (py >= 0) & (py < SIZE[1])
         self.assertTrue(inside.all(), "the camera frames every element")
-        hit = drawn[py.astype(int), px.astype(int)]
-        self.assertGreater(hit.mean(), 0.98, f"frame {k}, {view}: element centres drawn")
-        reach = frame_radii(self.data, k).max() * s + 2.0
         yy, xx = np.mgrid[0:SIZE[1], 0:SIZE[0]]
-        near = np.zeros(drawn.shape, bool)
-        for x, y in zip(px, py):
-            x0, x1, y0, y1 = int(max(0, x - reach)), int(min(SIZE[0], x + reach + 1)), int(max(0, y - reach)), int(min(SIZE[1], y + reach + 1))
-            near[y0:y1, x0:x1] |= (xx[y0:y1, x0:x1] + 0.5 - x) ** 2 + (yy[y0:y1, x0:x1] + 0.5 - y) ** 2 <= reach ** 2
+        near = np.zeros((SIZE[1], SIZE[0]), bool)
+        core = np.zeros((SIZE[1], SIZE[0]), bool)
+        for x, y, r in zip(px, py, radii * s):
+            x0, x1 = int(max(0, x - r - 2)), int(min(SIZE[0], x + r + 3))
+            y0, y1 = int(max(0, y - r - 2)), int(min(SIZE[1], y + r + 3))
+            d2 = (xx[y0:y1, x0:x1] + 0.5 - x) ** 2 + (yy[y0:y1, x0:x1] + 0.5 - y) ** 2
+            near[y0:y1, x0:x1] |= d2 <= (r + 2) ** 2
+            core[y0:y1, x0:x1] |= d2 <= max(r - 2, 0) ** 2
+        return px.astype(int), py.astype(int), near, core
+
+    def check_frame(self, image, k, view, keep=None):
+        """Run frame k drawn where its elements are, and nothing else (the background is white)."""
+        px, py, near, core = self.expected(k, view, keep)
+        drawn = (image < 235).any(axis=2)
+        self.assertGreater(drawn[py, px].mean(), 0.99, f"frame {k}, {view}: element centres drawn")
+        self.assertGreater(drawn[core].mean(), 0.995, f"frame {k}, {view}: the spheres' discs drawn")
         self.assertGreater((~near).mean(), 0.3, "a far region to check")
         self.assertLess((drawn & ~near).sum(), 20, f"frame {k}, {view}: pixels drawn far from every element")
-        self.assertGreater((drawn & near).mean() / near.mean(), 0.5, "the elements' discs drawn")
         return drawn
 
     def test_page_loads_and_draws(self):
@@ -209,7 +220,10 @@ class ViewInBrowser(unittest.TestCase):
     def test_elements_where_the_frames_put_them(self):
         first = self.check_frame(self.browse("frame=0&view=top&walls=0&panel=0"), 0, "top")
         last = self.check_frame(self.browse(f"frame={self.last}&view=top&walls=0&panel=0"), self.last, "top")
-        self.assertGreater((first != last).mean(), 0.02, "two frames, two pictures")
+        # Two frames, two pictures: each picture has pixels far from the other frame's elements.
+        self.assertGreater((first != last).mean(), 0.005)
+        self.assertGreater((first & ~self.expected(self.last, "top")[2]).sum(), 200, "frame 0 is not the last")
+        self.assertGreater((last & ~self.expected(0, "top")[2]).sum(), 200, "the last frame is not frame 0")
         self.check_frame(self.browse(f"frame={self.last}&view=front&walls=0&panel=0"), self.last, "front")
 
     def test_section_plane(self):
