@@ -277,7 +277,7 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("--palette", c->palette, "okabe-ito (colour-blind safe; 3D default) or classic (2D default)")
       ->check(CLI::IsMember({"okabe-ito", "classic"}));
   cmd->add_flag("--no-walls", c->no_walls, "3D: leave the scenario's walls out");
-  cmd->footer("The page opens offline in a browser. URL fragment: #frame=K&color=NAME&view=top&section=z:0:2&walls=0&panel=0 "
+  cmd->footer("The page opens offline in a browser. URL fragment: #frame=K&color=NAME&view=top&section=z:0:2&walls=0&panel=0&pick=X,Y "
               "(section in um: AXIS:POSITION[:THICKNESS]). three.js comes from Debian's libjs-three "
               "(/usr/share/javascript/three, or $SEMPP_THREE_DIR). Pages above 50 MB are warned about.");
   cmd->callback([c] { run_view(*c); });

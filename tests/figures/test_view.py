@@ -65,6 +65,14 @@ def read_vtp(path):
     return points, kind
 
 
+def read_ids(path):
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    data = r.GetOutput().GetPointData()
+    return vtk_to_numpy(data.GetArray("id")), vtk_to_numpy(data.GetArray("cell"))
+
+
 def frame_files(run_dir):
     with open(os.path.join(run_dir, "frames", "trajectory.pvd")) as fh:
         names = re.findall(r'file="([^"]+)"', fh.read())
@@ -167,14 +175,15 @@ class ViewInBrowser(unittest.TestCase):
         self.assertTrue(os.path.exists(png), p.stderr[-2000:])
         return np.asarray(Image.open(png).convert("RGB")).astype(int)
 
-    def projection(self, view):
-        """World (um) -> pixel of the page's camera for `view` (top: x right, y up; front: x right, z up)."""
+    def projection(self, view, size=SIZE):
+        """World (um) -> pixel of the page's camera for `view` (top: x right, y up; front: x right,
+        z up) in a viewport of `size`; and the pixels per um."""
         lo, hi = np.array(self.data["box"]["lo"]), np.array(self.data["box"]["hi"])
         c = 0.5 * (lo + hi)
         u, v = (0, 1) if view == "top" else (0, 2)
-        half = MARGIN * max(0.5 * (hi[v] - lo[v]), 0.5 * (hi[u] - lo[u]) * SIZE[1] / SIZE[0])
-        s = SIZE[1] / (2 * half)  # pixels per um
-        return lambda p: (SIZE[0] / 2 + (p[:, u] - c[u]) * s, SIZE[1] / 2 - (p[:, v] - c[v]) * s), s
+        half = MARGIN * max(0.5 * (hi[v] - lo[v]), 0.5 * (hi[u] - lo[u]) * size[1] / size[0])
+        s = size[1] / (2 * half)
+        return lambda p: (size[0] / 2 + (p[:, u] - c[u]) * s, size[1] / 2 - (p[:, v] - c[v]) * s), s
 
     def expected(self, k, view, keep=None):
         """Run frame k seen by the page's camera: the element centres' pixels (x, y), the pixels
@@ -213,9 +222,6 @@ class ViewInBrowser(unittest.TestCase):
     def test_page_loads_and_draws(self):
         image = self.browse("")  # the first frame, iso view, walls, the panel
         self.assertGreater((image < 235).any(axis=2).mean(), 0.02)
-        dom = self.browse("frame=2", mode="dom")
-        self.assertIn("frame 2 drawn", re.search(r"<title>(.*?)</title>", dom).group(1))
-        self.assertIn('id="error" class="box"></div>', dom)  # no error shown
 
     def test_elements_where_the_frames_put_them(self):
         first = self.check_frame(self.browse("frame=0&view=top&walls=0&panel=0"), 0, "top")
@@ -225,6 +231,32 @@ class ViewInBrowser(unittest.TestCase):
         self.assertGreater((first & ~self.expected(self.last, "top")[2]).sum(), 200, "frame 0 is not the last")
         self.assertGreater((last & ~self.expected(0, "top")[2]).sum(), 200, "the last frame is not frame 0")
         self.check_frame(self.browse(f"frame={self.last}&view=front&walls=0&panel=0"), self.last, "front")
+
+    def test_hover_names_the_element_under_the_pointer(self):
+        k = self.last
+        path = self.files[self.data["frames"][k]["index"]]
+        points, kind = read_vtp(path)
+        ids, cells = read_ids(path)
+        radii = frame_radii(self.data, k)
+        fragment = f"frame={k}&view=top&walls=0&panel=0"
+        # Without a screenshot the viewport is the window less the (headless) browser's bars.
+        dom = self.browse(fragment, "dom")
+        self.assertIn(f"frame {k} drawn", re.search(r"<title>(.*?)</title>", dom).group(1))
+        self.assertIn('id="error" class="box"></div>', dom)  # no error shown
+        size = tuple(int(v) for v in re.search(r'data-viewport="(\d+)x(\d+)"', dom).groups())
+        project, s = self.projection("top", size)
+        lo, hi = np.array(self.data["box"]["lo"]), np.array(self.data["box"]["hi"])
+        c = 0.5 * (lo + hi)
+        px, py = project(points)
+        for i in (int(np.argmax(points[:, 2])), int(np.argmin(points[:, 0]))):  # the topmost, the leftmost
+            x, y = int(round(px[i])), int(round(py[i]))
+            wx, wy = c[0] + (x - size[0] / 2) / s, c[1] - (y - size[1] / 2) / s  # the pointer's ray, from +z
+            d2 = (points[:, 0] - wx) ** 2 + (points[:, 1] - wy) ** 2
+            top = np.where(d2 <= radii ** 2, points[:, 2] + np.sqrt(np.maximum(radii ** 2 - d2, 0)), -np.inf)
+            j = int(np.argmax(top))
+            dom = self.browse(fragment + f"&pick={x},{y}", mode="dom")
+            hover = re.search(r'<div id="hover"[^>]*>(.*?)</div>', dom).group(1)
+            self.assertIn(f"element {ids[j]} \u00b7 cell {cells[j]}", hover)
 
     def test_section_plane(self):
         lo, hi = self.data["box"]["lo"], self.data["box"]["hi"]
