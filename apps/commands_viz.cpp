@@ -79,26 +79,35 @@ fs::path collection_of(const std::string& dir) {
   return pvd;
 }
 
-// What render and view take from the run's scenario: dimension, element sizes, phase names.
-viz::RenderOptions options_of(const Scenario& scenario) {
-  viz::RenderOptions o;
+// A run to draw: its scenario and what render and view take from it (dimension, element sizes,
+// the largest r_eq, phase names) with the colouring asked for.
+struct RunToDraw {
+  io::LoadedScenario loaded;
+  viz::RenderOptions options;
+  double r_max = 0;
+};
+
+RunToDraw run_to_draw(const fs::path& dir, const std::string& color) {
+  RunToDraw run{io::load_scenario((dir / "scenario.toml").string()), {}, 0};
+  const Scenario& scenario = run.loaded.scenario;
+  viz::RenderOptions& o = run.options;
   o.three_d = scenario.system.dimension == 3;
   for (const auto& p : scaled_parameters(scenario)) o.r_eq_of_type.push_back(p.r_eq);
+  for (double r : o.r_eq_of_type) run.r_max = std::max(run.r_max, r);
   if (scenario.processes.count("cell_cycle") && scenario.processes.at("cell_cycle").count("phases"))
     if (const auto* names = std::get_if<std::vector<std::string>>(&scenario.processes.at("cell_cycle").at("phases")))
       o.phase_names = *names;
-  return o;
+  o.color = *viz::color_by_name(color);
+  return run;
 }
 
 void run_render(const RenderCommand& c) {
   const fs::path dir(c.dir);
   const fs::path pvd = collection_of(c.dir);
-  const auto loaded = io::load_scenario((dir / "scenario.toml").string());
-  const Scenario& scenario = loaded.scenario;
-  viz::RenderOptions o = options_of(scenario);
-  double r_max = 0;
-  for (double r : o.r_eq_of_type) r_max = std::max(r_max, r);
-  o.color = *viz::color_by_name(c.color);
+  RunToDraw run = run_to_draw(dir, c.color);
+  const Scenario& scenario = run.loaded.scenario;
+  viz::RenderOptions& o = run.options;
+  const double r_max = run.r_max;
   if (std::sscanf(c.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 16 || o.height < 16 ||
       o.width > 16384 || o.height > 16384)
     throw InputError("--size expects WIDTHxHEIGHT in pixels, 16 to 16384 (got \"" + c.size + "\")");
@@ -203,12 +212,10 @@ void run_view(const ViewCommand& c) {
   const fs::path pvd = collection_of(c.dir);
   const std::string three_dir = viz::three_js_dir();
   viz::check_three_js(three_dir);  // before the frames are read
-  const auto loaded = io::load_scenario((dir / "scenario.toml").string());
-  const Scenario& scenario = loaded.scenario;
-  viz::RenderOptions o = options_of(scenario);
-  double r_max = 0;
-  for (double r : o.r_eq_of_type) r_max = std::max(r_max, r);
-  o.color = *viz::color_by_name(c.color);
+  RunToDraw run = run_to_draw(dir, c.color);
+  const Scenario& scenario = run.loaded.scenario;
+  viz::RenderOptions& o = run.options;
+  const double r_max = run.r_max;
   if (!c.range.empty()) o.range = parse_pair(c.range, "--range");
   if (!c.palette.empty()) o.palette = c.palette == "classic" ? viz::Palette::Classic : viz::Palette::OkabeIto;
 
