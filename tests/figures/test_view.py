@@ -164,6 +164,7 @@ class ViewInBrowser(unittest.TestCase):
             os.remove(png)
         args = [self.browser, "--headless", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle=swiftshader",
                 "--enable-unsafe-swiftshader", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
+                "--disable-dev-shm-usage",
                 "--user-data-dir=" + os.path.join(self.tmp, "profile"), "--enable-logging=stderr",
                 f"--window-size={SIZE[0]},{SIZE[1]}", "--virtual-time-budget=20000"]
         args += ["--dump-dom"] if mode == "dom" else ["--screenshot=" + png]
