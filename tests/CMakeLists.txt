@@ -62,6 +62,12 @@ sempp_test(test_relaxation unit/test_relaxation.cpp)
 add_executable(test_validation validation/test_validation.cpp)
 target_link_libraries(test_validation PRIVATE sempp GTest::gtest_main)
 gtest_discover_tests(test_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+# The experiments' numbers pinned within 4 standard errors of their seed spread (pins.toml; about
+# 9 minutes on 2 cores, its ensembles run two at a time).
+add_test(NAME validation_pins COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/validation/pins.py
+                                      $<TARGET_FILE:sempp_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(validation_pins PROPERTIES LABELS validation PROCESSORS 2 TIMEOUT 3600
+                                                ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
 add_test(NAME cli_physics COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_physics.py
                                   $<TARGET_FILE:sempp_cli> ${CMAKE_CURRENT_SOURCE_DIR}/potentials)

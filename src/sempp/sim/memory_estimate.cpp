@@ -8,7 +8,7 @@
 
 namespace sempp {
 
-double bytes_per_element(int dimension) { return dimension == 3 ? 1320.0 : 700.0; }
+double bytes_per_element(int dimension) { return dimension == 3 ? 1400.0 : 700.0; }
 
 namespace {
 

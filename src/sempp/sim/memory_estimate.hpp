@@ -16,7 +16,7 @@
 
 namespace sempp {
 
-inline constexpr double kBaseBytes = 30e6;     // a run of a few elements: code, libraries, buffers
+inline constexpr double kBaseBytes = 20e6;     // a run of a few elements: code, libraries, buffers
 inline constexpr double kBytesPerCell = 300.0;  // cell table, per-cell process state
 double bytes_per_element(int dimension);        // peak resident bytes per element (lists included)
 
