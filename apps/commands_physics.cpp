@@ -6,11 +6,31 @@
 
 #include "commands.hpp"
 #include "sempp/core/error.hpp"
+#include "sempp/io/units.hpp"
 #include "sempp/potentials/nucleus_pair.hpp"
 #include "sempp/potentials/scaling.hpp"
 #include "sempp/potentials/sem_pair.hpp"
 
 namespace sempp::cli {
+
+namespace {
+
+// A number with an optional unit suffix, as in scenario files ("10um", "10 um", "5e-3 N/m"),
+// converted to the SI unit `si_unit`.
+CLI::Validator with_unit(const std::string& si_unit) {
+  return CLI::Validator(
+      [si_unit](std::string& text) {
+        try {
+          text = format_double(units::parse(text, si_unit));
+          return std::string();
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+      },
+      "NUMBER [" + si_unit + "]");
+}
+
+}  // namespace
 
 void add_params_command(CLI::App& app) {
   struct Options {
@@ -20,10 +40,10 @@ void add_params_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("params", "Model parameters r_eq, eta, kappa, u0 from Eq. 6 (SI units)");
   cmd->add_option("--dim", opt->in.dim, "Dimension, 2 or 3")->required();
-  cmd->add_option("--radius", opt->in.radius, "Cell radius R_cell (m)")->required();
+  cmd->add_option("--radius", opt->in.radius, "Cell radius R_cell (m; a unit may follow: 10um)")->required()->transform(with_unit("m"));
   cmd->add_option("--elements", opt->in.elements, "Elements per cell N")->required();
-  cmd->add_option("--stiffness", opt->in.stiffness, "Stiffness kappa_0 (N/m)")->required();
-  cmd->add_option("--viscosity", opt->in.viscosity, "Viscosity eta_0 (N s/m)")->required();
+  cmd->add_option("--stiffness", opt->in.stiffness, "Stiffness kappa_0 (N/m; a unit may follow)")->required()->transform(with_unit("N/m"));
+  cmd->add_option("--viscosity", opt->in.viscosity, "Viscosity eta_0 (N s/m; a unit may follow)")->required()->transform(with_unit("N s/m"));
   cmd->add_option("--rho", opt->in.rho, "Scaling factor rho")->capture_default_str();
   cmd->add_option("--lambda", opt->in.lambda, "Tuning coefficient lambda")->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print a JSON object with keys r_eq, eta, kappa, u0");

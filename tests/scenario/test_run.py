@@ -637,6 +637,28 @@ class BadInput(Base):
         p = sempp("check", self.write("case.toml", self.BASE), "--set", "system.seed=many", check=False)
         self.assertIn("--set system.seed=many: system.seed: expected an integer", p.stderr)
 
+    def test_messages_that_used_to_mislead(self):
+        p = sempp("check", self.tmp, check=False)  # a directory given as the scenario
+        self.assertEqual(p.returncode, 2)
+        self.assertIn(f"{self.tmp}: a directory, not a scenario file", p.stderr)
+        a = sempp("params", "--dim", "3", "--radius", "10um", "--elements", "1000", "--stiffness", "5 mN/m",
+                  "--viscosity", "5e-3", "--json")
+        b = sempp("params", "--dim", "3", "--radius", "1e-5", "--elements", "1000", "--stiffness", "5e-3",
+                  "--viscosity", "5e-3", "--json")
+        self.assertEqual(a.stdout, b.stdout)
+        p = sempp("params", "--dim", "3", "--radius", "10 parsec", "--elements", "1000", "--stiffness", "5e-3",
+                  "--viscosity", "5e-3", check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn('unit "parsec" does not fit this key; use m', p.stderr)
+        # A refused --resume names the keys that differ.
+        f = self.write("case.toml", self.BASE)
+        sempp("run", f, "--out", self.out("r"))
+        p = sempp("run", f, "--out", self.out("r"), "--resume", "--set", "stages.relax.dt=5e-4", "--seed", "3",
+                  check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("differs from the one that wrote", p.stderr)
+        self.assertTrue(p.stderr.rstrip().endswith(" in stages[0].dt, system.seed"), p.stderr)
+
     def test_a_tiny_dt_is_refused_not_run_forever(self):
         self.expect_error(self.BASE, "--set stages.relax.dt=1e-30: stages[0].dt: gives 1e+28 steps",
                           "dt is far too small", args=("--set", "stages.relax.dt=1e-30"))

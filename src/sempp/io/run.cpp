@@ -333,6 +333,35 @@ std::optional<fs::path> initial_checkpoint_path(const LoadedScenario& loaded, co
   return p;
 }
 
+// A JSON pointer as a key path: "/stages/1/dt" -> "stages[1].dt".
+std::string key_of_pointer(const std::string& pointer) {
+  std::string key;
+  std::istringstream in(pointer);
+  for (std::string part; std::getline(in, part, '/');) {
+    if (part.empty()) continue;
+    const bool index = std::all_of(part.begin(), part.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+    key += index ? "[" + part + "]" : (key.empty() ? "" : ".") + part;
+  }
+  return key;
+}
+
+// The keys where two resolved scenarios (JSON text) differ: "stages[1].dt, system.seed".
+std::string changed_keys(const std::string& before, const std::string& after) {
+  const auto a = nlohmann::json::parse(before, nullptr, false), b = nlohmann::json::parse(after, nullptr, false);
+  if (a.is_discarded() || b.is_discarded()) return "its resolved scenario";
+  std::string out;
+  std::size_t shown = 0;
+  for (const auto& op : nlohmann::json::diff(a, b)) {
+    if (shown++ == 4) {
+      out += ", ...";
+      break;
+    }
+    const std::string key = key_of_pointer(op["path"].get<std::string>());
+    out += (out.empty() ? "" : ", ") + (key.empty() ? std::string("the whole scenario") : key);
+  }
+  return out.empty() ? "its resolved scenario" : out;
+}
+
 void prepare_directory(const std::string& dir, bool resume, bool force) {
   std::error_code ec;
   const bool had_run = fs::exists(fs::path(dir) / "manifest.json", ec);
@@ -454,8 +483,9 @@ RunSummary run_scenario(const RunOptions& options) {
       const std::string ck = (fs::path(dir) / "checkpoint" / "state.ckpt").string();
       if (!file_exists(ck)) throw InputError("cannot resume: no checkpoint at " + ck);
       resume = decode_checkpoint(read_file(ck), ck);
-      if (resume->meta.scenario_json != to_json_text(loaded.resolved))
-        throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck);
+      if (const std::string now = to_json_text(loaded.resolved); resume->meta.scenario_json != now)
+        throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck +
+                         " in " + changed_keys(resume->meta.scenario_json, now));
     }
     warnings = check_memory(loaded, options.scenario_path);
     simulation = make_simulation(loaded, options.scenario_path);

@@ -1,6 +1,7 @@
 #include "sempp/io/scenario_file.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -222,6 +223,9 @@ toml::table parse_toml(const std::string& text, const std::string& name) {
 }
 
 toml::table read_toml_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": a directory, not a scenario file (give the .toml file; a run's resolved scenario is DIR/scenario.toml)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scenario file");
   std::ostringstream text;
