@@ -30,7 +30,10 @@ void add_run_command(CLI::App& app) {
   auto* seed_opt = cmd->add_option("--seed", *seed, "Seed, overrides system.seed")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", opt->overrides, "Override a value: KEY.PATH=VALUE (repeatable), e.g. stages.relax.dt=1e-4")
       ->take_all();
-  cmd->add_flag("--resume", opt->resume, "Continue the run in the output directory from its last checkpoint");
+  auto* resume = cmd->add_flag("--resume", opt->resume, "Continue the run in the output directory from its last checkpoint");
+  cmd->add_flag("--previous-checkpoint", opt->previous_checkpoint,
+                "With --resume: continue from the checkpoint before the last (when the last is damaged)")
+      ->needs(resume);
   cmd->add_flag("--force", opt->force, "Overwrite an existing run in the output directory");
   cmd->add_option("--progress", opt->progress_seconds,
                   "Seconds between progress lines when stderr is not a terminal (default 30; 0: none)")

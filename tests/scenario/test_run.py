@@ -334,6 +334,32 @@ class Resume(Base):
         for f in ("observables.csv", "cells.csv", "checkpoint/state.ckpt"):
             self.assertEqual(slurp(os.path.join(full, f)), slurp(os.path.join(cut, f)), f)
 
+    def test_a_damaged_checkpoint_falls_back_to_the_previous_one(self):
+        full, cut = self.out("full"), self.out("cut")
+        sempp("run", QUICK, "--out", full, *self.LONG, "--threads", "1")
+        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", cut, *self.LONG, "--threads", "1"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        previous = os.path.join(cut, "checkpoint", "state.previous.ckpt")
+        while not os.path.exists(previous) and proc.poll() is None:  # two checkpoints written
+            time.sleep(0.01)
+        self.assertIsNone(proc.poll(), "the run ended before it could be stopped")
+        proc.send_signal(signal.SIGINT)
+        proc.wait()
+        newest = os.path.join(cut, "checkpoint", "state.ckpt")
+        data = bytearray(slurp(newest))
+        data[len(data) // 2] ^= 0xFF
+        with open(newest, "wb") as fh:
+            fh.write(data)
+        p = sempp("run", QUICK, "--out", cut, *self.LONG, "--resume", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("checksum mismatch", p.stderr)
+        self.assertIn(f"the checkpoint before it, {previous}, is kept: --resume --previous-checkpoint continues from it",
+                      p.stderr)
+        sempp("run", QUICK, "--out", cut, *self.LONG, "--resume", "--previous-checkpoint", "--threads", "1")
+        for f in ("observables.csv", "cells.csv", "checkpoint/state.ckpt", "frames/trajectory.pvd"):
+            self.assertEqual(slurp(os.path.join(full, f)), slurp(os.path.join(cut, f)), f)
+        self.assertTrue(os.path.exists(os.path.join(cut, "checkpoint", "state.damaged.ckpt")))
+
     def test_corrupted_checkpoint_is_rejected(self):
         d = self.out()
         sempp("run", QUICK, "--out", d, *SHORT)

@@ -195,6 +195,10 @@ class RunOutput final : public RunObserver {
     c.meta.cells_bytes = cells_->size();
     c.meta.frames = frames_;
     c.state = sim.save_state();
+    // The one before stays as state.previous.ckpt: the fallback should the newest be damaged.
+    std::error_code ec;
+    if (fs::exists(path("checkpoint/state.ckpt"), ec))
+      fs::rename(path("checkpoint/state.ckpt"), path("checkpoint/state.previous.ckpt"), ec);
     write_file_atomic(path("checkpoint/state.ckpt"), encode_checkpoint(c));
   }
 
@@ -362,14 +366,24 @@ std::string changed_keys(const std::string& before, const std::string& after) {
   return out.empty() ? "its resolved scenario" : out;
 }
 
+// The checkpoint at `path`; when it cannot be used and a previous one exists, the error says so
+// and how to continue from that one.
+Checkpoint decode_checkpoint_or_offer(const std::string& path, const std::string& previous) {
+  try {
+    return decode_checkpoint(read_file(path), path);
+  } catch (const std::exception& e) {
+    if (previous.empty()) throw;
+    throw InputError(std::string(e.what()) + "; the checkpoint before it, " + previous +
+                     ", is kept: --resume --previous-checkpoint continues from it");
+  }
+}
+
 void prepare_directory(const std::string& dir, bool resume, bool force) {
   std::error_code ec;
   const bool had_run = fs::exists(fs::path(dir) / "manifest.json", ec);
   if (!resume && had_run && !force)
     throw InputError("output directory " + dir + " already holds a run: use --resume to continue it or --force to "
                      "overwrite it");
-  if (resume && !fs::exists(fs::path(dir) / "checkpoint" / "state.ckpt", ec))
-    throw InputError("cannot resume: no checkpoint at " + (fs::path(dir) / "checkpoint" / "state.ckpt").string());
   if (!resume && had_run) {  // --force: clear the old run's files, keep anything else
     for (const char* f : {"manifest.json", "observables.csv", "cells.csv", "performance.csv", "scenario.toml"}) fs::remove(fs::path(dir) / f, ec);
     fs::remove_all(fs::path(dir) / "frames", ec);
@@ -479,10 +493,11 @@ RunSummary run_scenario(const RunOptions& options) {
   std::unique_ptr<Simulation> simulation;
   std::vector<std::string> warnings;
   try {
+    const fs::path newest = fs::path(dir) / "checkpoint" / "state.ckpt", previous = fs::path(dir) / "checkpoint" / "state.previous.ckpt";
+    const std::string ck = (options.previous_checkpoint ? previous : newest).string();
     if (options.resume) {
-      const std::string ck = (fs::path(dir) / "checkpoint" / "state.ckpt").string();
       if (!file_exists(ck)) throw InputError("cannot resume: no checkpoint at " + ck);
-      resume = decode_checkpoint(read_file(ck), ck);
+      resume = decode_checkpoint_or_offer(ck, !options.previous_checkpoint && file_exists(previous.string()) ? previous.string() : "");
       if (const std::string now = to_json_text(loaded.resolved); resume->meta.scenario_json != now)
         throw InputError("cannot resume: the scenario (file and --set overrides) differs from the one that wrote " + ck +
                          " in " + changed_keys(resume->meta.scenario_json, now));
@@ -492,6 +507,8 @@ RunSummary run_scenario(const RunOptions& options) {
     if (resume) {
       simulation->load_state(resume->state);
       std::string().swap(resume->state);  // loaded: only the metadata is needed from here on
+      if (options.previous_checkpoint)  // the damaged newest is kept aside, not rotated into the fallback
+        fs::rename(newest, fs::path(dir) / "checkpoint" / "state.damaged.ckpt", ec);
     }
     // The lists (box size), the first stage's walls and the time steps, before any output exists.
     for (std::string& w : simulation->check_start()) warnings.push_back(std::move(w));

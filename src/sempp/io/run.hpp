@@ -30,6 +30,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<int> threads;  // none: OpenMP's default; 0: every usable CPU (checked_thread_count)
   bool resume = false;
+  bool previous_checkpoint = false;  // with resume: from checkpoint/state.previous.ckpt (the newest is damaged)
   bool force = false;            // overwrite an existing run directory
   // Progress on stderr: on a terminal one line kept up to date and a line as each stage ends;
   // elsewhere (a pipe, a scheduler's log) a line every progress_seconds (0: none). quiet: none of
