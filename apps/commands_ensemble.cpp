@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -22,6 +23,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
@@ -296,6 +298,27 @@ std::string seconds_text(double s) {
   return buf;
 }
 
+// "4 done, 2 running, 1 failed, ETA 1m20s": the runs so far and the time left at their mean wall
+// time, `jobs` at once.
+std::string tally(const std::vector<Run*>& todo, int jobs) {
+  std::size_t done = 0, running = 0, failed = 0, waiting = 0;
+  double wall = 0;
+  for (const Run* r : todo) {
+    done += r->status == "finished" ? 1 : 0;
+    running += r->status == "running" ? 1 : 0;
+    failed += r->status == "failed" ? 1 : 0;
+    waiting += r->status == "pending" ? 1 : 0;
+    if (r->status == "finished") wall += r->wall;
+  }
+  std::ostringstream o;
+  o << done << " done, " << running << " running, " << failed << " failed";
+  if (done > 0 && running + waiting > 0) {
+    const double left = wall / static_cast<double>(done) * (static_cast<double>(waiting) + 0.5 * static_cast<double>(running)) / jobs;
+    o << ", ETA " << std::lround(left) << " s";
+  }
+  return o.str();
+}
+
 void run_ensemble(const EnsembleOptions& o) {
   Plan p = make_plan(o);  // every check before the first file
   const io::DirectoryLock lock(p.out);  // one ensemble writes here (each run also locks its own directory)
@@ -325,9 +348,10 @@ void run_ensemble(const EnsembleOptions& o) {
   const std::atomic<int>& stop = stop_on_signals(false);
   run_all(todo, p.jobs, stop, [&](Run& r) {
     std::cout << "[" << ++ended << "/" << todo.size() << "] " << r.label() << " ";
-    if (r.status == "finished") std::cout << "finished (" << seconds_text(r.wall) << ")\n";
-    else if (r.status == "interrupted") std::cout << "interrupted (" << seconds_text(r.wall) << ")\n";
-    else std::cout << "failed (" << r.failure << ")" << (io::file_exists(r.log) ? ", see " + r.log : "") << "\n";
+    if (r.status == "finished") std::cout << "finished (" << seconds_text(r.wall) << ")";
+    else if (r.status == "interrupted") std::cout << "interrupted (" << seconds_text(r.wall) << ")";
+    else std::cout << "failed (" << r.failure << ")" << (io::file_exists(r.log) ? ", see " + r.log : "");
+    std::cout << " | " << tally(todo, p.jobs) << "\n";
     std::cout.flush();
     save(false);
   });

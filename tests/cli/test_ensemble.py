@@ -114,7 +114,8 @@ class TwoVariations(Base):
         lines = [line for line in self.proc.stdout.splitlines() if line.startswith("[")]
         self.assertEqual(len(lines), 6, self.proc.stdout)
         for n, line in enumerate(lines, 1):
-            self.assertRegex(line, rf"^\[{n}/6\] inter_strength=0\.[26] r[012] finished \(\d+\.\d s\)$")
+            self.assertRegex(line, rf"^\[{n}/6\] inter_strength=0\.[26] r[012] finished \(\d+\.\d s\) \| {n} done, "
+                                   rf"[0-2] running, 0 failed(, ETA \d+ s)?$")
         self.assertNotIn("run finished, output in", self.proc.stdout)  # the runs' own output goes to their logs
         self.assertEqual(self.proc.stderr, "")
         log = slurp(os.path.join(self.out, "runs", "inter_strength=0.2", "r1.log"), "r")
@@ -338,12 +339,12 @@ class Failures(Base):
         p = sempp("ensemble", f, "--out", out, "--replicas", "2", "--vary", "system.max_step_displacement=0.5,1e-6",
                   check=False)
         self.assertEqual(p.returncode, 1, p.stderr)
-        failed = [line for line in p.stdout.splitlines() if "failed" in line]
+        failed = [line for line in p.stdout.splitlines() if " failed (" in line]
         self.assertEqual(len(failed), 2, p.stdout)
         for line in failed:
             self.assertRegex(line, r"^\[\d/4\] max_step_displacement=1e-6 r[01] failed \(exit 1\), see "
-                                   r".*max_step_displacement=1e-6/r[01]\.log$")
-        self.assertEqual(len([line for line in p.stdout.splitlines() if line.endswith(" s)")]), 2)
+                                   r".*max_step_displacement=1e-6/r[01]\.log \| \d done, \d running, [12] failed")
+        self.assertEqual(len([line for line in p.stdout.splitlines() if " finished (" in line]), 2)
         self.assertIn("max_step_displacement=1e-6 r0: exit 1", p.stderr)
         self.assertIn("max_step_displacement=1e-6 r1: exit 1", p.stderr)
         self.assertIn("more than the largest step allowed", p.stderr)

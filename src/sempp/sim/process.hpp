@@ -63,6 +63,9 @@ class ProcessContext {
 class Process {
  public:
   virtual ~Process() = default;
+  // Before a fresh run starts (Simulation::check_start, not on resume): InputError for a state
+  // the process cannot work from (cell_cycle: a cell without a nucleus).
+  virtual void check_start(const ProcessContext&) const {}
   // At the start of a stage that lists the process (not when a run resumes mid-stage).
   virtual void begin_stage(ProcessContext&) {}
   // Before every step of such a stage.

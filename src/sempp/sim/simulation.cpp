@@ -362,6 +362,7 @@ std::vector<std::string> Simulation::check_start() {
   apply_stage_settings();
   engine_->compute_forces();
   if (!resumed_) {
+    for (const auto& p : processes_) p->check_start(*this);
     const ElementStore& s = engine_->elements;
     double min_req = std::numeric_limits<double>::infinity();
     for (const auto& p : scaled_) min_req = std::min(min_req, p.r_eq);

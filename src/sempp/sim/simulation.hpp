@@ -73,8 +73,9 @@ class Simulation final : public ProcessContext {
   void report_event(std::string text) override { events_.push_back(std::move(text)); }
 
   // Checks what would fail at the first step (box too small for the cutoff, elements behind a wall
-  // of the current stage, a time step far above the stability limit: InputError) so that it is
-  // reported as bad input before a run starts. Returns warnings (a time step above the stability
+  // of the current stage, a time step far above the stability limit, a state a process cannot
+  // start from (Process::check_start, not on resume): InputError) so that it is reported as bad
+  // input before a run starts. Returns warnings (a time step above the stability
   // estimate; fully polymerized elements at the same position in a state not resumed).
   std::vector<std::string> check_start();
 

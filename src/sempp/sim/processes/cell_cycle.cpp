@@ -76,13 +76,11 @@ namespace {
 class CellCycle final : public Process {
  public:
   CellCycle(const ProcessConfig& c, ProcessContext& sim)
-      : settings_(cell_cycle_settings(c)), model_(settings_.model), types_(acting_types(c, sim.scenario(), "cell_cycle")) {
-    require_nuclei(sim);
-  }
+      : settings_(cell_cycle_settings(c)), model_(settings_.model), types_(acting_types(c, sim.scenario(), "cell_cycle")) {}
 
   // Mitosis splits the nucleus: each cycling cell needs one by the time the cycle starts, from
   // the nucleus process in that stage or an earlier one, or from the initial state.
-  void require_nuclei(const ProcessContext& sim) const {
+  void check_start(const ProcessContext& sim) const override {
     if (std::none_of(model_.phases.begin(), model_.phases.end(), [](const cell::CyclePhase& p) { return p.action == PhaseAction::Mitosis; }))
       return;
     for (const StageDef& st : sim.scenario().stages) {
