@@ -113,7 +113,7 @@ STATISTICS = {f.__name__: f for f in (juxtacrine_peak_time, juxtacrine_plateau, 
 def ensemble(sempp, scenario, sets, replicas, seed, out):
     # One variation (frames off) replaces the file's own [ensemble] vary: only the seeds differ.
     args = [sempp, "ensemble", scenario, "--out", out, "--replicas", str(replicas), "--seed", str(seed),
-            "--jobs", os.environ.get("SEMPP_PIN_JOBS", "2"), "--vary", "output.frames=false"]
+            "--jobs", os.environ.get("SEMPP_PIN_JOBS", "0"), "--vary", "output.frames=false"]  # 0: every usable CPU
     for s in sets:
         args += ["--set", s]
     p = subprocess.run(args, text=True, capture_output=True)
