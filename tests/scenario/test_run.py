@@ -685,6 +685,13 @@ class BadInput(Base):
         self.assertIn("differs from the one that wrote", p.stderr)
         self.assertTrue(p.stderr.rstrip().endswith(" in stages[0].dt, system.seed"), p.stderr)
 
+    def test_a_huge_temperature_is_blamed_on_the_noise(self):
+        f = self.write("hot.toml", self.BASE.replace("dimension = 2\n", "dimension = 2\ntemperature = 1e13\n"))
+        p = sempp("run", f, "--out", self.out("hot"), check=False)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("is too large for the noise there: its rms step sqrt(2 d D dt) = ", p.stderr)
+        self.assertIn("lower the temperature or diffusion, or dt", p.stderr)
+
     def test_a_tiny_dt_is_refused_not_run_forever(self):
         self.expect_error(self.BASE, "--set stages.relax.dt=1e-30: stages[0].dt: gives 1e+28 steps",
                           "dt is far too small", args=("--set", "stages.relax.dt=1e-30"))

@@ -37,13 +37,18 @@ struct StepResult {
 // Eq. 5 for one element: (dt / eta) F + sqrt(2 D dt) xi, xi keyed by (seed, step, id). eta_sce is
 // the drag of an SCE of the element's type (a fixed D is that of an SCE: D eta_sce / eta). The
 // native engine and fix sem/bd (LAMMPS) both step with this function.
+// D of an element of drag eta (m^2/s): k_B T / eta, or a fixed D of an SCE (drag eta_sce) scaled
+// by eta_sce / eta; 0 without noise.
+inline double diffusion_coefficient(const Noise& noise, double eta, double eta_sce) {
+  if (noise.mode == Noise::Mode::Off) return 0.0;
+  return noise.mode == Noise::Mode::Temperature ? kBoltzmann * noise.temperature / eta : noise.diffusion * eta_sce / eta;
+}
+
 inline Vec3 brownian_displacement(const Vec3& force, double eta, double eta_sce, ElementId id, int dim,
                                   const Noise& noise, const StepInfo& info) {
   Vec3 dx = (info.dt / eta) * force;
   if (noise.mode != Noise::Mode::Off) {
-    const double d = noise.mode == Noise::Mode::Temperature ? kBoltzmann * noise.temperature / eta
-                                                            : noise.diffusion * eta_sce / eta;
-    const double amp = std::sqrt(2.0 * d * info.dt);
+    const double amp = std::sqrt(2.0 * diffusion_coefficient(noise, eta, eta_sce) * info.dt);
     const auto xi = rng::normals({info.seed, rng::Stream::BrownianNoise, info.step, id});
     for (int a = 0; a < dim; ++a) dx[a] += amp * xi[a];
   }

@@ -237,8 +237,17 @@ void Engine::end_step() {
     std::ostringstream msg;
     msg << "element " << elements.id[i] << " of cell " << elements.cell[i] << " moved " << m.distance
         << " m (" << m.distance / r_eq << " r_eq) in step " << step_ - 1 << " (t = " << time() - config_.dt
-        << " s): more than the largest step allowed, " << config_.max_step
-        << " m (system.max_step_displacement); dt = " << config_.dt << " s is too large for the forces there";
+        << " s): more than the largest step allowed, " << config_.max_step << " m (system.max_step_displacement); dt = "
+        << config_.dt << " s is too large for ";
+    // Which moved it: the drift (dt / eta) |F| or the noise, rms sqrt(2 d D dt) (Eq. 5).
+    const double eta = elements.drag[i];
+    const double D = diffusion_coefficient(config_.noise, eta, config_.sce_drag[elements.type[i]]);
+    const double noise_step = std::sqrt(2.0 * config_.box.dim * D * config_.dt);
+    if (noise_step > config_.dt / eta * norm(force_[i]))
+      msg << "the noise there: its rms step sqrt(2 d D dt) = " << noise_step << " m (D = " << D
+          << " m^2/s) outweighs the forces' (lower the temperature or diffusion, or dt)";
+    else
+      msg << "the forces there";
     throw GuardError(msg.str());
   }
 }
