@@ -692,6 +692,10 @@ class BadInput(Base):
         self.assertIn("is too large for the noise there: its rms step sqrt(2 d D dt) = ", p.stderr)
         self.assertIn("lower the temperature or diffusion, or dt", p.stderr)
 
+    def test_a_polarity_direction_along_z_in_2d_is_named(self):
+        polar = self.BASE + 'processes = ["polarity"]\n[processes.polarity]\nmode = "imposed"\ndirection = [0.0, 0.0, 1.0]\n'
+        self.expect_error(polar, "processes.polarity.direction: [0, 0, 1] has no x or y component, and a 2D system drops z")
+
     def test_a_tiny_dt_is_refused_not_run_forever(self):
         self.expect_error(self.BASE, "--set stages.relax.dt=1e-30: stages[0].dt: gives 1e+28 steps",
                           "dt is far too small", args=("--set", "stages.relax.dt=1e-30"))

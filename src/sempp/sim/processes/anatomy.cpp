@@ -55,7 +55,13 @@ PolaritySettings polarity_settings(const ProcessConfig& c, int dimension) {
   const auto& d = std::get<std::vector<double>>(c.at("direction"));
   for (std::size_t a = 0; a < d.size() && a < 3; ++a) s.direction[static_cast<int>(a)] = d[a];
   if (dimension == 2) s.direction.z = 0.0;
-  require(norm(s.direction) > 0.0, "processes.polarity.direction", "a non-zero vector", 0.0);
+  if (!(norm(s.direction) > 0.0)) {
+    std::string given;
+    for (double v : d) given += (given.empty() ? "" : ", ") + format_double(v);
+    throw InputError("processes.polarity.direction: [" + given + "] " +
+                     (dimension == 2 ? "has no x or y component, and a 2D system drops z: give a direction in the x-y plane"
+                                     : "is the zero vector: give a direction"));
+  }
   s.direction *= 1.0 / norm(s.direction);
   s.rotational_diffusion = config_number(c, "rotational_diffusion");
   const auto it = c.find("in_plane");
