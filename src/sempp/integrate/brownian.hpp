@@ -34,9 +34,6 @@ struct StepResult {
   double max_displacement = 0;  // largest |y(t + dt) - y(t)| of any element (m)
 };
 
-// Eq. 5 for one element: (dt / eta) F + sqrt(2 D dt) xi, xi keyed by (seed, step, id). eta_sce is
-// the drag of an SCE of the element's type (a fixed D is that of an SCE: D eta_sce / eta). The
-// native engine and fix sem/bd (LAMMPS) both step with this function.
 // D of an element of drag eta (m^2/s): k_B T / eta, or a fixed D of an SCE (drag eta_sce) scaled
 // by eta_sce / eta; 0 without noise.
 inline double diffusion_coefficient(const Noise& noise, double eta, double eta_sce) {
@@ -44,6 +41,9 @@ inline double diffusion_coefficient(const Noise& noise, double eta, double eta_s
   return noise.mode == Noise::Mode::Temperature ? kBoltzmann * noise.temperature / eta : noise.diffusion * eta_sce / eta;
 }
 
+// Eq. 5 for one element: (dt / eta) F + sqrt(2 D dt) xi, xi keyed by (seed, step, id). eta_sce is
+// the drag of an SCE of the element's type (a fixed D is that of an SCE: D eta_sce / eta). The
+// native engine and fix sem/bd (LAMMPS) both step with this function.
 inline Vec3 brownian_displacement(const Vec3& force, double eta, double eta_sce, ElementId id, int dim,
                                   const Noise& noise, const StepInfo& info) {
   Vec3 dx = (info.dt / eta) * force;
