@@ -119,14 +119,8 @@ class Plot(unittest.TestCase):
         self.assertIn('no column "nope"', p.stderr)
 
 
-class Render(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp()
-        cls.run_dir = os.path.join(cls.tmp, "run")
-        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "quickstart.toml"), "--out", cls.run_dir,
-                        *Plot.SHORT, "--set", "output.frame_interval=0.5"], check=True, capture_output=True)
-
+class RenderCase(unittest.TestCase):
+    """`sempp render` on the run a subclass's setUpClass writes to cls.run_dir (in cls.tmp)."""
     @classmethod
     def tearDownClass(cls):
         shutil.rmtree(cls.tmp, ignore_errors=True)
@@ -135,6 +129,16 @@ class Render(unittest.TestCase):
         p = subprocess.run([SEMPP, "render", self.run_dir, *args], text=True, capture_output=True)
         self.assertEqual(p.returncode == 0, ok, p.stderr)
         return p
+
+
+class Render(RenderCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp()
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        subprocess.run([SEMPP, "run", os.path.join(SOURCE, "scenarios", "quickstart.toml"), "--out", cls.run_dir,
+                        *Plot.SHORT, "--set", "output.frame_interval=0.5"], check=True, capture_output=True)
+
 
     def png_size(self, path):
         with open(path, "rb") as fh:
@@ -169,7 +173,7 @@ class Render(unittest.TestCase):
         self.assertIn("--slab cuts 3D frames; this run is 2D", self.render("--slab", "-1e-6,1e-6", ok=False).stderr)
 
 
-class Render3D(unittest.TestCase):
+class Render3D(RenderCase):
     """`sempp render` on a short migration_3d run (a substrate wall, polarity): views, formats,
     sections, the movie message."""
 
@@ -181,14 +185,6 @@ class Render3D(unittest.TestCase):
                         "--set", "stages.spread.duration=0.4", "--set", "stages.migrate.duration=0.2",
                         "--set", "output.frame_interval=0.2"], check=True, capture_output=True)
 
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
-
-    def render(self, *args, ok=True):
-        p = subprocess.run([SEMPP, "render", self.run_dir, *args], text=True, capture_output=True)
-        self.assertEqual(p.returncode == 0, ok, p.stderr)
-        return p
 
     def test_views_and_formats(self):
         for view in ("top", "bottom", "front", "back", "left", "right", "iso"):

@@ -277,11 +277,16 @@ class StageSettings(Base):
 class Resume(Base):
     LONG = SHORT + ["--set", "stages.adhere.duration=40", "--set", "output.checkpoint_interval=1"]
 
-    def test_resume_after_sigkill_is_bit_identical(self):
+    def full_and_started(self, threads):
+        """An uninterrupted run, and the same run started in the background on `threads` (to cut)."""
         full, cut = self.out("full"), self.out("cut")
         sempp("run", QUICK, "--out", full, *self.LONG, "--threads", "1")
-        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", cut, *self.LONG, "--threads", "2"],
+        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", cut, *self.LONG, "--threads", threads],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return full, cut, proc
+
+    def test_resume_after_sigkill_is_bit_identical(self):
+        full, cut, proc = self.full_and_started(threads="2")
         ckpt = os.path.join(cut, "checkpoint", "state.ckpt")
         deadline = time.time() + 60
         while time.time() < deadline:  # wait until the run is in the adhere stage with checkpoints behind it
@@ -335,10 +340,7 @@ class Resume(Base):
             self.assertEqual(slurp(os.path.join(full, f)), slurp(os.path.join(cut, f)), f)
 
     def test_a_damaged_checkpoint_falls_back_to_the_previous_one(self):
-        full, cut = self.out("full"), self.out("cut")
-        sempp("run", QUICK, "--out", full, *self.LONG, "--threads", "1")
-        proc = subprocess.Popen([SEMPP, "run", QUICK, "--out", cut, *self.LONG, "--threads", "1"],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        full, cut, proc = self.full_and_started(threads="1")
         previous = os.path.join(cut, "checkpoint", "state.previous.ckpt")
         while not os.path.exists(previous) and proc.poll() is None:  # two checkpoints written
             time.sleep(0.01)
